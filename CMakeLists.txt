@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.25)
+project(adas_cosim VERSION 0.1.0 LANGUAGES C CXX)
+
+# Fully virtual ADAS prototyping: FMI 2.0 master, FIP tool coupling, SUMO traffic, ODE vehicle, SystemC VP.
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
+set(ADAS_FMU_DIR ${PROJECT_BINARY_DIR}/fmus CACHE INTERNAL "where FMUs are packaged")
+
+option(ADAS_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(ADAS_BUILD_BENCH "Build the benchmarks" ON)
+
+add_compile_options(-Wall -Wextra)
+
+find_package(PkgConfig REQUIRED)
+find_package(Threads REQUIRED)
+# libzip via pkg-config: its CMake package file wants the zipcmp tools installed too.
+pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
+find_package(pugixml REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(adas_fmu)
+
+if(ADAS_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+
+add_subdirectory(fmi_master)
+if(ADAS_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()
+if(ADAS_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,108 @@
+#pragma once
+/// One instance of an FMI 2.0 co-simulation FMU, with its callbacks, status checks and error messages.
+#include <atomic>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <span>
+#include <string>
+
+#include "adas/core/time.h"
+#include "adas/fmi/fmu_library.h"
+#include "adas/fmi/fmu_package.h"
+
+namespace adas::fmi {
+
+/// Where FMU log messages go: (instance, status, category, message). Called from any thread.
+using log_sink = std::function<void(const std::string& instance, fmi2Status status, const std::string& category,
+                                    const std::string& message)>;
+
+/// Options of one instance.
+struct instance_options {
+    bool logging_on = false;  ///< loggingOn of fmi2Instantiate
+    bool visible = false;     ///< visible of fmi2Instantiate
+    bool allow_async = true;  ///< hand a stepFinished callback to FMUs that declare canRunAsynchronuously
+    log_sink sink;            ///< empty: warnings and errors to stderr
+};
+
+/// Name of an fmi2Status ("fmi2OK", ...).
+const char* status_name(fmi2Status s);
+
+/// An instantiated FMU. Not movable: the callback struct handed to the FMU lives inside it.
+/// Every call checks its status; fmi2Error, fmi2Fatal and (for doStep) fmi2Discard throw adas::error naming the
+/// instance, the function, the simulated time and the FMU's last logged error.
+class fmu_instance {
+public:
+    fmu_instance(std::shared_ptr<const fmu_package> package, std::string instance_name, instance_options options = {});
+    ~fmu_instance(); ///< fmi2FreeInstance (never throws)
+    fmu_instance(const fmu_instance&) = delete;
+    fmu_instance& operator=(const fmu_instance&) = delete;
+
+    const std::string& name() const { return name_; }
+    const model_description& description() const { return package_->description(); }
+    const fmu_package& package() const { return *package_; }
+    /// True when steps may answer fmi2Pending (the FMU declared canRunAsynchronuously and got stepFinished).
+    bool asynchronous() const { return async_; }
+
+    void setup_experiment(sim_time start, std::optional<sim_time> stop, std::optional<double> tolerance = {});
+    void enter_initialization_mode();
+    void exit_initialization_mode();
+
+    void set_real(std::span<const fmi2ValueReference> vr, std::span<const fmi2Real> v);
+    void set_integer(std::span<const fmi2ValueReference> vr, std::span<const fmi2Integer> v);
+    void set_boolean(std::span<const fmi2ValueReference> vr, std::span<const fmi2Boolean> v);
+    void set_string(std::span<const fmi2ValueReference> vr, std::span<const fmi2String> v);
+    void get_real(std::span<const fmi2ValueReference> vr, std::span<fmi2Real> v);
+    void get_integer(std::span<const fmi2ValueReference> vr, std::span<fmi2Integer> v);
+    void get_boolean(std::span<const fmi2ValueReference> vr, std::span<fmi2Boolean> v);
+    /// Strings are copied out at once: the FMU's pointers are only valid until its next call.
+    void get_string(std::span<const fmi2ValueReference> vr, std::span<std::string> v);
+
+    /// fmi2DoStep from t over h. Returns true when the step is done, false when it answered fmi2Pending
+    /// (then call wait_step()).
+    bool start_step(sim_time t, sim_duration h);
+    /// For a pending step: waits for stepFinished (spinning briefly, then blocking) and checks fmi2DoStepStatus.
+    void wait_step();
+    /// start_step + wait_step.
+    void do_step(sim_time t, sim_duration h)
+    {
+        if (!start_step(t, h)) wait_step();
+    }
+    void cancel_step();
+
+    void terminate();
+    void reset();
+
+    /// FMU state (only when canGetAndSetFMUstate); throws adas::error otherwise.
+    fmi2FMUstate get_state();
+    void set_state(fmi2FMUstate s);
+    void free_state(fmi2FMUstate& s);
+
+    /// The time the last completed step ended at.
+    sim_time time() const { return time_; }
+
+private:
+    friend struct instance_callbacks;
+    void check(fmi2Status s, const char* function, bool discard_is_error = true);
+    void on_log(fmi2Status s, const char* category, const char* message);
+    void on_step_finished(fmi2Status s);
+
+    std::shared_ptr<const fmu_package> package_;
+    std::shared_ptr<fmu_library> library_;
+    std::string name_;
+    instance_options options_;
+    fmi2CallbackFunctions callbacks_{};
+    fmi2Component component_ = nullptr;
+    bool async_ = false;
+    bool terminated_ = false;
+    sim_time time_{};
+    sim_time step_start_{};
+    sim_duration step_size_{};
+    std::atomic<int> step_done_{0}; ///< 0 running, 1 finished (stepFinished called)
+    std::atomic<int> step_result_{fmi2OK};
+    std::mutex log_mutex_;
+    std::string last_error_; ///< the FMU's last logged error/fatal message, appended to exceptions
+};
+
+} // namespace adas::fmi

@@ -1,0 +1,12 @@
+#include "adas/core/error.h"
+
+namespace adas {
+
+std::string at_location(const std::string& file, int line, const std::string& message)
+{
+    if (file.empty()) return message;
+    if (line <= 0) return file + ": " + message;
+    return file + ":" + std::to_string(line) + ": " + message;
+}
+
+} // namespace adas

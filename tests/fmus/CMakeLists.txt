@@ -1,0 +1,1 @@
+# Test FMUs: see tests/fmus/README in progress
