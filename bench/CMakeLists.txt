@@ -1,1 +1,2 @@
-# benchmarks
+# Benchmarks: run on demand (scripts/bench.sh), never as tests. Each writes JSON.
+add_subdirectory(master)

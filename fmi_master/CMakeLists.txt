@@ -14,6 +14,8 @@ target_link_libraries(adas_ssp PUBLIC adas_core PRIVATE pugixml::pugixml)
 
 add_library(adas_master STATIC
   src/thread_pool.cpp
+  src/system.cpp
+  src/run.cpp
   src/execution.cpp
   src/algorithm.cpp
   src/csv_recorder.cpp

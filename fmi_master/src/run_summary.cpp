@@ -1,1 +1,51 @@
-// placeholder: implemented in progress
+#include "adas/master/run_summary.h"
+
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "adas/master/execution.h"
+
+namespace adas::master {
+
+void run_summary::started(const execution&)
+{
+    wall_start_ = std::chrono::steady_clock::now();
+}
+
+void run_summary::finished(const execution& ex, const std::string& error)
+{
+    using nlohmann::json;
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
+    const double simulated = to_seconds(ex.time() - ex.start_time());
+    json j;
+    j["system"] = ex.system_name();
+    j["status"] = error.empty() ? "ok" : "error";
+    if (!error.empty()) j["error"] = error;
+    j["algorithm"] = ex.algo().name();
+    j["threads"] = ex.algo().threads();
+    j["base_step_s"] = to_seconds(ex.base_step());
+    j["steps"] = ex.steps();
+    j["start_s"] = to_seconds(ex.start_time());
+    j["stop_s"] = to_seconds(ex.stop_time());
+    j["simulated_s"] = simulated;
+    j["wall_s"] = wall;
+    // As the product defines it: wall time per simulated time (< 1 is faster than real time).
+    j["real_time_factor"] = simulated > 0 ? wall / simulated : 0.0;
+    json fmus = json::object();
+    for (const auto& s : ex.model().slaves) {
+        json f;
+        f["step_multiple"] = s.step_multiple;
+        f["steps"] = s.stats.steps;
+        f["mean_do_step_us"] = s.stats.steps ? 1e-3 * static_cast<double>(s.stats.total_ns) / static_cast<double>(s.stats.steps) : 0.0;
+        f["max_do_step_us"] = 1e-3 * static_cast<double>(s.stats.max_ns);
+        f["asynchronous"] = s.fmu->asynchronous();
+        fmus[s.name] = f;
+    }
+    j["fmus"] = fmus;
+    if (pacer_) j["realtime_overruns"] = pacer_->overruns();
+    std::ofstream out(file_);
+    out << j.dump(2) << '\n';
+}
+
+} // namespace adas::master

@@ -2,6 +2,7 @@
 /// One instance of an FMI 2.0 co-simulation FMU, with its callbacks, status checks and error messages.
 #include <atomic>
 #include <functional>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -87,6 +88,11 @@ private:
     void check(fmi2Status s, const char* function, bool discard_is_error = true);
     void on_log(fmi2Status s, const char* category, const char* message);
     void on_step_finished(fmi2Status s);
+    /// Routes one message to options_.sink, or to stderr (warnings and errors; info only when logging_on).
+    void report(fmi2Status s, const std::string& category, const std::string& message);
+    /// The simulated time a failure is reported at: the start of a step in progress, else time_.
+    sim_time report_time() const { return in_step_ ? step_start_ : time_; }
+    void require_state_support(const char* function) const;
 
     std::shared_ptr<const fmu_package> package_;
     std::shared_ptr<fmu_library> library_;
@@ -96,13 +102,20 @@ private:
     fmi2Component component_ = nullptr;
     bool async_ = false;
     bool terminated_ = false;
+    bool running_ = false;  ///< fmi2ExitInitializationMode succeeded (fmi2Terminate is due before freeing)
+    bool failed_ = false;   ///< a call answered fmi2Error or fmi2Fatal: only fmi2Reset/fmi2FreeInstance are legal
+    bool fatal_ = false;    ///< a call answered fmi2Fatal: no further call is legal, not even fmi2FreeInstance
+    bool in_step_ = false;  ///< between fmi2DoStep and the step's completion
+    bool pending_ = false;  ///< fmi2DoStep answered fmi2Pending and wait_step() has not collected it yet
+    std::string once_key_;  ///< GUID registered as live when canBeInstantiatedOnlyOncePerProcess
+    std::map<fmi2FMUstate, sim_time> state_times_; ///< time_ at each get_state, restored by set_state
     sim_time time_{};
     sim_time step_start_{};
     sim_duration step_size_{};
     std::atomic<int> step_done_{0}; ///< 0 running, 1 finished (stepFinished called)
     std::atomic<int> step_result_{fmi2OK};
     std::mutex log_mutex_;
-    std::string last_error_; ///< the FMU's last logged error/fatal message, appended to exceptions
+    std::string last_error_; ///< the FMU's last logged discard/error/fatal message, appended to exceptions
 };
 
 } // namespace adas::fmi

@@ -35,7 +35,9 @@ struct scalar_variable {
     var_type type = var_type::real;
     causality causality_ = causality::local;
     variability variability_ = variability::continuous;
-    initial_kind initial = initial_kind::unset; ///< after validation: the effective value (never unset)
+    /// After validation: the effective value, never unset (an input counts as exact, the independent variable
+    /// as calculated: FMI 2.0 gives neither an initial attribute).
+    initial_kind initial = initial_kind::unset;
     std::optional<std::string> start;           ///< as written in the XML (Boolean "true"/"false"/"1"/"0")
     std::string unit;
     std::string description;

@@ -1,0 +1,21 @@
+#pragma once
+/// Observers watch an execution: called after initialisation, after every base step, and at the end.
+#include <string>
+
+namespace adas::master {
+
+class execution;
+
+/// Something that watches a run (CSV recorder, summary, progress bar, pacer).
+class observer {
+public:
+    virtual ~observer() = default;
+    /// After initialisation, at the start time.
+    virtual void started(const execution&) {}
+    /// After each base step, at the new time.
+    virtual void stepped(const execution&) {}
+    /// At the end; `error` is empty for a run that reached its stop time. Must not throw.
+    virtual void finished(const execution&, const std::string& error) { (void)error; }
+};
+
+} // namespace adas::master

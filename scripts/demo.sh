@@ -1,0 +1,11 @@
+#!/usr/bin/env bash
+# The main job: install what is missing, build, run the default scenario, write results to results/<run>/.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/setup.sh
+bash scripts/build.sh
+scenario=${1:-scenarios/examples/chain.ssd}
+run=$(basename "$scenario" .ssd)
+out=results/$run
+build/bin/adas-cosim run "$scenario" --out "$out"
+echo "demo: results in $out/ (results.csv, summary.json)"

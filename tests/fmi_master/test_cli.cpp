@@ -1,0 +1,165 @@
+// End to end through the real adas-cosim binary: run, inspect, exit codes, files left behind.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "../support/process.h"
+#include "../support/test_system.h"
+
+using namespace adas::test;
+
+namespace {
+
+std::vector<std::vector<std::string>> read_csv(const std::filesystem::path& file)
+{
+    std::vector<std::vector<std::string>> rows;
+    std::ifstream in(file);
+    std::string line;
+    while (std::getline(in, line)) {
+        std::vector<std::string> cells;
+        std::stringstream ss(line);
+        std::string c;
+        while (std::getline(ss, c, ',')) cells.push_back(c);
+        rows.push_back(cells);
+    }
+    return rows;
+}
+
+nlohmann::json read_json(const std::filesystem::path& file)
+{
+    std::ifstream in(file);
+    return nlohmann::json::parse(in);
+}
+
+} // namespace
+
+TEST(Cli, HelpListsTheCommands)
+{
+    auto r = run_command(cosim() + " --help");
+    EXPECT_EQ(r.exit_code, 0);
+    EXPECT_NE(r.output.find("run"), std::string::npos);
+    EXPECT_NE(r.output.find("inspect"), std::string::npos);
+    auto rr = run_command(cosim() + " run --help");
+    EXPECT_EQ(rr.exit_code, 0);
+    EXPECT_NE(rr.output.find("--algorithm"), std::string::npos);
+}
+
+TEST(Cli, ExampleChainReproducesTheAnalyticResult)
+{
+    temp_dir d;
+    const std::string ssd = std::string(ADAS_TEST_SOURCE_DIR) + "/scenarios/examples/chain.ssd";
+    auto r = run_command(cosim() + " run " + ssd + " --out " + d.path().string() + " -q");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    auto rows = read_csv(d / "results.csv");
+    ASSERT_GE(rows.size(), 2u);
+    const auto& head = rows.front();
+    EXPECT_EQ(head.front(), "time");
+    auto col = std::find(head.begin(), head.end(), "integrator.x");
+    ASSERT_NE(col, head.end()) << "columns: " << rows.front().size();
+    const auto& last = rows.back();
+    const double t = std::stod(last.front());
+    const double x = std::stod(last[static_cast<std::size_t>(col - head.begin())]);
+    EXPECT_NEAR(t, 1.0, 1e-12);
+    // Jacobi, h = 0.01, 100 steps: x = h²(n−1)(n−2) = 0.9702 (continuous: t² = 1).
+    EXPECT_NEAR(x, 0.9702, 1e-9);
+    auto s = read_json(d / "summary.json");
+    EXPECT_EQ(s["status"], "ok");
+    EXPECT_EQ(s["steps"], 100);
+    EXPECT_NEAR(s["simulated_s"].get<double>(), 1.0, 1e-12);
+    EXPECT_GT(s["wall_s"].get<double>(), 0.0);
+    EXPECT_TRUE(s["fmus"].contains("gain"));
+    EXPECT_EQ(s["fmus"]["gain"]["steps"], 100);
+}
+
+TEST(Cli, ThirdPartyStyleFmuReproducesItsOwnResult)
+{
+    // dahlquist is written like another tool's export (no shared code with our framework): x' = -k x by forward
+    // Euler over each communication step, so x_n = (1 - k h)^n.
+    temp_dir d;
+    ssd_builder b;
+    b.component("dq", "dahlquist", 1, {{"k", "0.5"}});
+    b.stop = 2.0;
+    b.base_step = "0.1";
+    auto ssd = b.write(d);
+    auto r = run_command(cosim() + " run " + ssd.string() + " --out " + (d / "out").string() + " -q");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    auto rows = read_csv(d / "out" / "results.csv");
+    ASSERT_EQ(rows.size(), 22u); // header + t = 0 … 2 s
+    for (std::size_t n = 0; n + 1 < rows.size(); ++n) {
+        const double x = std::stod(rows[n + 1][1]);
+        EXPECT_NEAR(x, std::pow(1 - 0.5 * 0.1, static_cast<double>(n)), 1e-12) << "row " << n;
+    }
+}
+
+TEST(Cli, FailingRunExitsNonZeroAndKeepsEveryCompletedStep)
+{
+    temp_dir d;
+    ssd_builder b;
+    b.component("clock", "clock").component("bad", "failer", 1, {{"fail_at", "0.3"}});
+    b.stop = 1.0;
+    b.base_step = "0.01";
+    auto ssd = b.write(d);
+    auto r = run_command(cosim() + " run " + ssd.string() + " --out " + (d / "out").string() + " -q");
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("bad"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("fmi2DoStep"), std::string::npos) << r.output;
+    auto rows = read_csv(d / "out" / "results.csv");
+    ASSERT_EQ(rows.size(), 1u + 31u) << "header, t=0, and 30 completed steps";
+    EXPECT_NEAR(std::stod(rows.back().front()), 0.30, 1e-12);
+    auto s = read_json(d / "out" / "summary.json");
+    EXPECT_EQ(s["status"], "error");
+    EXPECT_NE(s["error"].get<std::string>().find("fmi2DoStep"), std::string::npos);
+}
+
+TEST(Cli, BadInputsGiveClearErrors)
+{
+    temp_dir d;
+    {
+        std::ofstream(d / "broken.ssd") << "<ssd:SystemStructureDescription version=\"1.0\">\n<ssd:System name=\"x\">\n";
+        auto r = run_command(cosim() + " run " + (d / "broken.ssd").string() + " --out " + (d / "o1").string());
+        EXPECT_EQ(r.exit_code, 1);
+        EXPECT_NE(r.output.find("broken.ssd"), std::string::npos) << r.output;
+    }
+    {
+        auto r = run_command(cosim() + " run " + (d / "missing.ssd").string());
+        EXPECT_NE(r.exit_code, 0);
+        EXPECT_NE(r.output.find("missing.ssd"), std::string::npos) << r.output;
+    }
+    {
+        ssd_builder b;
+        b.component("g", "gain");
+        auto ssd = b.write(d, "g.ssd");
+        auto r = run_command(cosim() + " run " + ssd.string() + " --param g.k=oops --out " + (d / "o2").string());
+        EXPECT_EQ(r.exit_code, 1);
+        EXPECT_NE(r.output.find("g.k"), std::string::npos) << r.output;
+    }
+}
+
+TEST(Cli, InspectPrintsTheVariables)
+{
+    auto r = run_command(cosim() + " inspect " + fmu("counter"));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    for (const char* s : {"count", "Integer", "output", "enable", "Boolean", "label", "String", "prefix", "input", "GUID"})
+        EXPECT_NE(r.output.find(s), std::string::npos) << s << "\n" << r.output;
+    auto bad = run_command(cosim() + " inspect /nonexistent.fmu");
+    EXPECT_NE(bad.exit_code, 0);
+}
+
+TEST(Cli, RealtimePacingTakesAtLeastTheSimulatedTime)
+{
+    temp_dir d;
+    ssd_builder b;
+    b.component("clock", "clock");
+    b.stop = 0.3;
+    b.base_step = "0.01";
+    auto ssd = b.write(d);
+    auto r = run_command(cosim() + " run " + ssd.string() + " --realtime --out " + (d / "o").string() + " -q");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    auto s = read_json(d / "o" / "summary.json");
+    // Pacing sleeps until wall time reaches simulated time: the wall time cannot be shorter.
+    EXPECT_GE(s["wall_s"].get<double>(), 0.29);
+    EXPECT_TRUE(s.contains("realtime_overruns"));
+}
