@@ -8,4 +8,6 @@ scenario=${1:-scenarios/examples/chain.ssd}
 run=$(basename "$scenario" .ssd)
 out=results/$run
 build/bin/adas-cosim run "$scenario" --out "$out"
-echo "demo: results in $out/ (results.csv, summary.json)"
+# Debian's python3 (with python3-matplotlib), not whatever python3 is first on PATH.
+/usr/bin/python3 scripts/plot_results.py "$out"
+echo "demo: results in $out/ (results.csv, summary.json, plot.png)"

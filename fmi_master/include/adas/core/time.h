@@ -25,7 +25,8 @@ using sim_time = sim_clock::time_point;
 /// Seconds (FMI double) to the nearest nanosecond.
 inline sim_duration from_seconds(double s) { return sim_duration{static_cast<std::int64_t>(std::llround(s * 1e9))}; }
 /// Nanoseconds to FMI double seconds.
-inline double to_seconds(sim_duration d) { return static_cast<double>(d.count()) * 1e-9; }
+/// Division (not multiplication by 1e-9) so that whole milliseconds give the nearest double: 990 ms → 0.99.
+inline double to_seconds(sim_duration d) { return static_cast<double>(d.count()) / 1e9; }
 inline double to_seconds(sim_time t) { return to_seconds(t.time_since_epoch()); }
 inline sim_time at_seconds(double s) { return sim_time{from_seconds(s)}; }
 
