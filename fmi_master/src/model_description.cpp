@@ -16,6 +16,7 @@
 #include <pugixml.hpp>
 
 #include "adas/core/error.h"
+#include "adas/core/line_index.h"
 
 namespace adas::fmi {
 
@@ -75,26 +76,6 @@ const scalar_variable* model_description::find(std::string_view name) const
 }
 
 namespace {
-
-/// Maps byte offsets of the XML text to 1-based line numbers.
-class line_index {
-public:
-    explicit line_index(std::string_view text)
-    {
-        starts_.push_back(0);
-        for (std::size_t i = 0; i < text.size(); ++i)
-            if (text[i] == '\n') starts_.push_back(i + 1);
-    }
-    int line_of(std::ptrdiff_t offset) const
-    {
-        if (offset < 0) return 0;
-        auto it = std::upper_bound(starts_.begin(), starts_.end(), static_cast<std::size_t>(offset));
-        return static_cast<int>(it - starts_.begin());
-    }
-
-private:
-    std::vector<std::size_t> starts_;
-};
 
 std::string in_quotes(std::string_view s) { return "'" + std::string(s) + "'"; }
 

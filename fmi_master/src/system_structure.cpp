@@ -12,6 +12,7 @@
 #include <pugixml.hpp>
 
 #include "adas/core/error.h"
+#include "adas/core/line_index.h"
 
 namespace adas::ssp {
 
@@ -68,10 +69,11 @@ public:
         if (!in) throw error(at_location(shown_, 0, "cannot open the file (check the path and permissions)"));
         std::ostringstream buffer;
         buffer << in.rdbuf();
-        text_ = buffer.str();
-        pugi::xml_parse_result r = doc_.load_buffer(text_.data(), text_.size(), pugi::parse_default);
+        const std::string text = buffer.str();
+        lines_ = line_index(text);
+        pugi::xml_parse_result r = doc_.load_buffer(text.data(), text.size(), pugi::parse_default);
         if (!r)
-            throw error(at_location(shown_, line_at(static_cast<std::size_t>(r.offset)),
+            throw error(at_location(shown_, lines_.line_of(r.offset),
                                     std::string("malformed XML: ") + r.description() +
                                         " (fix the XML syntax at this line)"));
     }
@@ -82,8 +84,7 @@ public:
     /// 1-based line of an element (0 when unknown).
     int line(const pugi::xml_node& n) const
     {
-        std::ptrdiff_t off = n.offset_debug();
-        return off < 0 ? 0 : line_at(static_cast<std::size_t>(off));
+        return lines_.line_of(n.offset_debug());
     }
 
     /// Throws "<file>:<line>: <what> (<todo>)".
@@ -124,14 +125,8 @@ public:
     }
 
 private:
-    int line_at(std::size_t offset) const
-    {
-        offset = std::min(offset, text_.size());
-        return 1 + static_cast<int>(std::count(text_.begin(), text_.begin() + static_cast<std::ptrdiff_t>(offset), '\n'));
-    }
-
     std::string shown_;
-    std::string text_; ///< the file's bytes: offset_debug() counts into them
+    line_index lines_{""}; ///< of the file's bytes, which offset_debug() counts into
     pugi::xml_document doc_;
 };
 
