@@ -39,6 +39,12 @@ if(ADAS_BUILD_TESTS)
 endif()
 
 add_subdirectory(fmi_master)
+# The tool folders join the build as they arrive; each needs only its own CMakeLists.txt (fip/ is added explicitly).
+foreach(dir traffic sumo_nets vehicle_dyn vp ecu_apps driver)
+  if(EXISTS ${PROJECT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
 if(ADAS_BUILD_TESTS)
   add_subdirectory(tests)
 endif()

@@ -1,2 +1,7 @@
 # Benchmarks: run on demand (scripts/bench.sh), never as tests. Each writes JSON.
 add_subdirectory(master)
+foreach(dir traffic vehicle vp)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()

@@ -8,6 +8,10 @@ packages=(
   libzip-dev libpugixml-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev
   python3 python3-matplotlib
+  # traffic (SUMO with libsumo/libtraci), vehicle (ODE, Eigen)
+  sumo sumo-tools libeigen3-dev libode-dev
+  # virtual platform and firmware
+  libsystemc-dev libunicorn-dev gcc-arm-none-eabi libnewlib-arm-none-eabi gdb-multiarch qemu-system-arm
 )
 
 missing=()
