@@ -1,6 +1,11 @@
 #!/usr/bin/env bash
 # The main job: install what is missing, build, run the default scenario, write results to results/<run>/.
 set -euo pipefail
+if [ "${1:-}" = "--help" ] || [ "${1:-}" = "-h" ]; then
+  echo "usage: scripts/demo.sh [SCENARIO.ssd]"
+  echo "The main job: setup, build, run the default scenario (or SCENARIO.ssd) into results/<run>/ with plots."
+  exit 0
+fi
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 bash scripts/build.sh

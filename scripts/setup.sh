@@ -2,6 +2,11 @@
 # Installs the Debian packages the project needs that are missing. Safe to run again: it installs nothing
 # when everything is there. Runs apt-get as root (directly, or through sudo).
 set -euo pipefail
+if [ "${1:-}" = "--help" ] || [ "${1:-}" = "-h" ]; then
+  echo "usage: scripts/setup.sh"
+  echo "Installs the Debian packages the project needs that are missing (idempotent)."
+  exit 0
+fi
 
 packages=(
   build-essential cmake ninja-build pkg-config git zip unzip
