@@ -31,6 +31,7 @@ find_package(CLI11 REQUIRED)
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(adas_fmu)
+include(fip_fmu)
 
 if(ADAS_BUILD_TESTS)
   enable_testing()
@@ -39,6 +40,14 @@ if(ADAS_BUILD_TESTS)
 endif()
 
 add_subdirectory(fmi_master)
+add_subdirectory(fip)
+# FIP tool coupling, after the codec library (fip/, target adas_fip): the generic adapter FMU, the packager and
+# the example tool. Guarded so that configuring never breaks while fip/ is being written.
+add_subdirectory(fip/tools)
+if(TARGET adas_fip)
+  add_subdirectory(fip/adapter)
+  add_subdirectory(fip/examples)
+endif()
 # The tool folders join the build as they arrive; each needs only its own CMakeLists.txt (fip/ is added explicitly).
 foreach(dir traffic sumo_nets vehicle_dyn vp ecu_apps driver)
   if(EXISTS ${PROJECT_SOURCE_DIR}/${dir}/CMakeLists.txt)

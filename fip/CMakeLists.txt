@@ -1,0 +1,13 @@
+# adas_fip: FIP frame codec, value encoding, messages, transports (Unix/TCP) and the tool-side stub library.
+# STATIC and position independent: the generic adapter FMU links it into its shared library. It depends on
+# adas_core only (errors, time), never on the master.
+add_library(adas_fip STATIC
+  src/frame.cpp
+  src/values.cpp
+  src/protocol.cpp
+  src/transport.cpp
+  src/tool.cpp)
+set_target_properties(adas_fip PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(adas_fip PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(adas_fip PUBLIC adas_core Threads::Threads)
+
