@@ -1,0 +1,2 @@
+# Example tools coupled through FIP.
+add_subdirectory(mass)

@@ -1,0 +1,13 @@
+# Test tools and tool FMUs for the adapter's suites (tests/fip/test_adapter*.cpp, test_e2e*.cpp).
+add_executable(fip-test-tool fip_test_tool.cpp)
+target_link_libraries(fip-test-tool PRIVATE adas_fip)
+
+set(echo ${CMAKE_CURRENT_SOURCE_DIR}/echo.json)
+adas_add_tool_fmu(echo VARIABLES ${echo} TOOL fip-test-tool)
+adas_add_tool_fmu(echo_tcp VARIABLES ${echo} TOOL fip-test-tool TRANSPORT tcp)
+adas_add_tool_fmu(echo_bundled VARIABLES ${echo} TOOL fip-test-tool BUNDLE_TOOL)
+# Misbehaving tools: each fails in the step starting at t = 0.5 s, or at start-up.
+adas_add_tool_fmu(echo_crash VARIABLES ${echo} TOOL fip-test-tool ARGS --crash-at 0.5)
+adas_add_tool_fmu(echo_hang VARIABLES ${echo} TOOL fip-test-tool ARGS --hang-at 0.5)
+adas_add_tool_fmu(echo_garbage VARIABLES ${echo} TOOL fip-test-tool ARGS --garbage-at 0.5)
+adas_add_tool_fmu(echo_exit_at_start VARIABLES ${echo} TOOL fip-test-tool ARGS --exit-at-start)
