@@ -10,3 +10,11 @@ cd "$(dirname "$0")/.."
 bash scripts/build.sh >/dev/null
 mkdir -p bench/results
 build/bin/bench_master --out bench/results/master.json "$@"
+# SUMO traffic (docs/traffic.md, "Performance"): about 3 minutes on two cores.
+build/bin/bench_traffic --out bench/results/traffic.json
+# ODE vehicle (docs/vehicle.md, "Benchmark"): wall time per simulated second at 1 ms sub-steps; a few seconds.
+build/bin/bench_vehicle --out bench/results/vehicle.json
+# FIP tool coupling (docs/fip.md, "Benchmark"): round trips, tool vs in-process FMU, 1 vs 4 tools; about a minute.
+build/bin/bench_fip --out bench/results/fip.json
+# Virtual platform (docs/vp.md, "Measured"): MIPS per quantum for 1 and 2 vECUs, 2-thread speedup, idle regime, qemu-system-arm reference; about two minutes.
+build/bin/bench_vp --out bench/results/vp.json

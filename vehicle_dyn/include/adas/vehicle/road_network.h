@@ -1,0 +1,75 @@
+#pragma once
+/// The lanes of a SUMO network (.net.xml): every edge's lanes with centre-line shape and width, internal junction
+/// lanes included, in the net's own coordinates (with netconvert --offset.disable-normalization these are the
+/// source coordinates that SUMO, the ODE vehicle and the scenario share). Only x and y are used: the road is flat.
+#include <cstddef>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace adas::vehicle {
+
+using vec2 = Eigen::Vector2d;
+
+/// One lane.
+struct net_lane {
+    std::string id;         ///< e.g. "main_e0_0"
+    std::size_t edge = 0;   ///< index into road_network::edges()
+    int index = 0;          ///< SUMO lane index: 0 is the rightmost lane of its edge
+    double width_m = 3.2;   ///< SUMO's default when the net gives none
+    std::vector<vec2> shape; ///< centre line in driving direction (at least two distinct points)
+    bool drivable = true;   ///< open to the vehicle's SUMO class (allow/disallow)
+    double length_m = 0;    ///< length of `shape`
+};
+
+/// One edge (road section in one direction) or internal junction edge.
+struct net_edge {
+    std::string id;
+    std::string from, to;            ///< junction ids (empty for internal edges)
+    bool internal = false;           ///< function="internal": a lane through a junction
+    std::vector<std::size_t> lanes;  ///< indices into road_network::lanes(), by SUMO index (rightmost first)
+};
+
+/// A pose on the ground.
+struct pose2 {
+    double x_m = 0, y_m = 0;
+    double yaw_rad = 0; ///< 0 = +x (east), counter-clockwise
+};
+
+/// The parsed network.
+class road_network {
+public:
+    /// Reads `file` (a SUMO .net.xml). `vclass` decides which lanes are drivable (SUMO vehicle class such as
+    /// "passenger" or "truck"); walking areas and crossings are skipped. Throws adas::error with file:line on a
+    /// missing file, bad XML, or a lane without a usable shape.
+    static road_network load(const std::filesystem::path& file, const std::string& vclass = "passenger");
+
+    /// The file read, its edges (normal and internal) and all their lanes.
+    const std::filesystem::path& file() const noexcept { return file_; }
+    const std::vector<net_edge>& edges() const noexcept { return edges_; }
+    const std::vector<net_lane>& lanes() const noexcept { return lanes_; }
+    /// The edge with this id, or nullptr.
+    const net_edge* find_edge(const std::string& id) const;
+    /// The lane `index` of `edge_id`; throws adas::error naming the edges or lane indices there are.
+    const net_lane& lane(const std::string& edge_id, int index) const;
+    /// The point `pos_m` along the lane's centre line (from its start) and the lane's heading there. Throws
+    /// adas::error when pos_m is outside 0 .. length.
+    pose2 lane_pose(const net_lane& lane, double pos_m) const;
+
+private:
+    std::filesystem::path file_;
+    std::vector<net_edge> edges_;
+    std::vector<net_lane> lanes_;
+    std::map<std::string, std::size_t> edge_index_;
+};
+
+/// Length of a polyline.
+double polyline_length(const std::vector<vec2>& points);
+/// The polyline moved sideways by `offset_m` (positive = to the left of its direction), corners mitred (limited
+/// to 4× the offset at very sharp corners).
+std::vector<vec2> offset_polyline(const std::vector<vec2>& points, double offset_m);
+
+} // namespace adas::vehicle

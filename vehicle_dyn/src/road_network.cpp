@@ -1,0 +1,206 @@
+#include "adas/vehicle/road_network.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include <pugixml.hpp>
+
+#include "adas/core/error.h"
+#include "adas/core/line_index.h"
+
+namespace adas::vehicle {
+
+namespace {
+
+/// SUMO writes shapes as "x,y[,z] x,y[,z] ..."; z is dropped.
+std::vector<vec2> parse_shape(const std::string& text, const std::string& where)
+{
+    std::vector<vec2> pts;
+    std::istringstream in(text);
+    std::string item;
+    while (in >> item) {
+        const auto c1 = item.find(',');
+        if (c1 == std::string::npos) throw adas::error(where + ": shape point '" + item + "' is not x,y (fix the net or rebuild it with netconvert)");
+        try {
+            std::size_t used = 0;
+            const double x = std::stod(item.substr(0, c1), &used);
+            const std::string rest = item.substr(c1 + 1);
+            const double y = std::stod(rest, &used);
+            if (!std::isfinite(x) || !std::isfinite(y)) throw std::invalid_argument("not finite");
+            vec2 p(x, y);
+            if (pts.empty() || (p - pts.back()).norm() > 1e-6) pts.push_back(p); // drop repeated points
+        } catch (const std::exception&) {
+            throw adas::error(where + ": shape point '" + item + "' is not x,y (fix the net or rebuild it with netconvert)");
+        }
+    }
+    return pts;
+}
+
+bool has_word(const std::string& list, const std::string& word)
+{
+    std::istringstream in(list);
+    std::string w;
+    while (in >> w)
+        if (w == word) return true;
+    return false;
+}
+
+/// SUMO permissions: `allow` lists the classes let in, `disallow` the ones kept out; "all" means every class.
+bool lane_allows(const pugi::xml_node& lane, const std::string& vclass)
+{
+    if (auto a = lane.attribute("allow")) {
+        const std::string v = a.value();
+        return has_word(v, vclass) || has_word(v, "all");
+    }
+    if (auto d = lane.attribute("disallow")) {
+        const std::string v = d.value();
+        return !(has_word(v, vclass) || has_word(v, "all"));
+    }
+    return true;
+}
+
+} // namespace
+
+double polyline_length(const std::vector<vec2>& points)
+{
+    double len = 0;
+    for (std::size_t i = 1; i < points.size(); ++i) len += (points[i] - points[i - 1]).norm();
+    return len;
+}
+
+std::vector<vec2> offset_polyline(const std::vector<vec2>& p, double offset_m)
+{
+    std::vector<vec2> out;
+    if (p.size() < 2) return out;
+    auto left_normal = [&](std::size_t i) { // of segment i → i+1
+        const vec2 d = (p[i + 1] - p[i]).normalized();
+        return vec2(-d.y(), d.x());
+    };
+    out.reserve(p.size());
+    out.push_back(p.front() + offset_m * left_normal(0));
+    for (std::size_t i = 1; i + 1 < p.size(); ++i) {
+        const vec2 n1 = left_normal(i - 1), n2 = left_normal(i);
+        vec2 m = n1 + n2;
+        const double mn = m.norm();
+        if (mn < 1e-9) { // the line turns back on itself
+            out.push_back(p[i] + offset_m * n1);
+            continue;
+        }
+        m /= mn;
+        const double cos_half = std::max(m.dot(n1), 0.25); // miter length at most 4× the offset
+        out.push_back(p[i] + (offset_m / cos_half) * m);
+    }
+    out.push_back(p.back() + offset_m * left_normal(p.size() - 2));
+    return out;
+}
+
+road_network road_network::load(const std::filesystem::path& file, const std::string& vclass)
+{
+    const std::string name = file.string();
+    std::ifstream in(file, std::ios::binary);
+    if (!in)
+        throw adas::error(name + ": cannot open the SUMO network (check the path; the project's nets are built into "
+                                 "build/sumo_nets/<net>/<net>.net.xml by netconvert)");
+    std::stringstream buf;
+    buf << in.rdbuf();
+    const std::string text = buf.str();
+    const line_index lines(text);
+    pugi::xml_document doc;
+    const auto parsed = doc.load_buffer(text.data(), text.size());
+    if (!parsed)
+        throw adas::error(at_location(name, lines.line_of(parsed.offset),
+                                      std::string("not well-formed XML: ") + parsed.description() +
+                                          " (rebuild the net with netconvert)"));
+    const auto root = doc.child("net");
+    if (!root) throw adas::error(name + ": no <net> root element (is this a SUMO .net.xml? plain node/edge files must go through netconvert first)");
+
+    road_network net;
+    net.file_ = file;
+    for (const auto& e : root.children("edge")) {
+        const std::string function = e.attribute("function").value();
+        if (function == "walkingarea" || function == "crossing" || function == "connector") continue;
+        net_edge edge;
+        edge.id = e.attribute("id").value();
+        edge.from = e.attribute("from").value();
+        edge.to = e.attribute("to").value();
+        edge.internal = function == "internal";
+        const std::size_t edge_idx = net.edges_.size();
+        std::vector<std::pair<int, std::size_t>> by_index;
+        for (const auto& l : e.children("lane")) {
+            const std::string where = at_location(name, lines.line_of(l.offset_debug()), "lane '" + std::string(l.attribute("id").value()) + "'");
+            net_lane lane;
+            lane.id = l.attribute("id").value();
+            lane.edge = edge_idx;
+            lane.index = l.attribute("index").as_int(static_cast<int>(by_index.size()));
+            lane.width_m = l.attribute("width").as_double(3.2);
+            if (!(lane.width_m > 0)) throw adas::error(where + ": width " + l.attribute("width").value() + " is not positive (fix the net)");
+            if (!l.attribute("shape")) throw adas::error(where + ": has no shape (rebuild the net with netconvert)");
+            lane.shape = parse_shape(l.attribute("shape").value(), where);
+            if (lane.shape.size() < 2) {
+                if (edge.internal) continue; // zero-length internal lanes exist at some junctions
+                throw adas::error(where + ": shape has fewer than two distinct points (fix the net)");
+            }
+            lane.drivable = lane_allows(l, vclass);
+            lane.length_m = polyline_length(lane.shape);
+            by_index.emplace_back(lane.index, net.lanes_.size());
+            net.lanes_.push_back(std::move(lane));
+        }
+        std::sort(by_index.begin(), by_index.end());
+        for (const auto& [i, li] : by_index) edge.lanes.push_back(li);
+        net.edge_index_[edge.id] = edge_idx;
+        net.edges_.push_back(std::move(edge));
+    }
+    if (net.lanes_.empty()) throw adas::error(name + ": the network has no lanes (check the netconvert input)");
+    return net;
+}
+
+const net_edge* road_network::find_edge(const std::string& id) const
+{
+    const auto it = edge_index_.find(id);
+    return it == edge_index_.end() ? nullptr : &edges_[it->second];
+}
+
+const net_lane& road_network::lane(const std::string& edge_id, int index) const
+{
+    const net_edge* e = find_edge(edge_id);
+    if (!e) {
+        std::string some;
+        int n = 0;
+        for (const auto& ed : edges_) {
+            if (ed.internal) continue;
+            if (n++ == 8) {
+                some += ", ...";
+                break;
+            }
+            some += (some.empty() ? "" : ", ") + ed.id;
+        }
+        throw adas::error(file_.string() + ": no edge '" + edge_id + "' (set start_edge to one of: " + some + ")");
+    }
+    for (std::size_t li : e->lanes)
+        if (lanes_[li].index == index) return lanes_[li];
+    throw adas::error(file_.string() + ": edge '" + edge_id + "' has no lane " + std::to_string(index) +
+                      " (it has lanes 0.." + std::to_string(static_cast<int>(e->lanes.size()) - 1) + ")");
+}
+
+pose2 road_network::lane_pose(const net_lane& lane, double pos_m) const
+{
+    if (!(pos_m >= 0) || pos_m > lane.length_m + 1e-9)
+        throw adas::error(file_.string() + ": position " + std::to_string(pos_m) + " m is outside lane '" + lane.id +
+                          "' (0 .. " + std::to_string(lane.length_m) + " m; set start_pos within it)");
+    double left = pos_m;
+    for (std::size_t i = 1; i < lane.shape.size(); ++i) {
+        const vec2 d = lane.shape[i] - lane.shape[i - 1];
+        const double len = d.norm();
+        if (left <= len || i + 1 == lane.shape.size()) {
+            const vec2 p = lane.shape[i - 1] + d * (std::min(left, len) / len);
+            return {p.x(), p.y(), std::atan2(d.y(), d.x())};
+        }
+        left -= len;
+    }
+    return {lane.shape.back().x(), lane.shape.back().y(), 0};
+}
+
+} // namespace adas::vehicle
