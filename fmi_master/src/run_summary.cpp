@@ -43,6 +43,18 @@ void run_summary::finished(const execution& ex, const std::string& error)
         fmus[s.name] = f;
     }
     j["fmus"] = fmus;
+    // The last published value of every recorded variable: totals such as traffic.collisions or
+    // traffic.teleports are read here without opening the CSV.
+    json last = json::object();
+    for (const auto& p : ex.probes()) {
+        switch (p.type) {
+        case fmi::var_type::real: last[p.name] = ex.real(p); break;
+        case fmi::var_type::boolean: last[p.name] = ex.boolean(p); break;
+        case fmi::var_type::string: last[p.name] = ex.string(p); break;
+        default: last[p.name] = ex.integer(p); break;
+        }
+    }
+    j["final_values"] = last;
     if (pacer_) j["realtime_overruns"] = pacer_->overruns();
     std::ofstream out(file_);
     out << j.dump(2) << '\n';

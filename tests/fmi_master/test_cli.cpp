@@ -72,6 +72,7 @@ TEST(Cli, ExampleChainReproducesTheAnalyticResult)
     EXPECT_GT(s["wall_s"].get<double>(), 0.0);
     EXPECT_TRUE(s["fmus"].contains("gain"));
     EXPECT_EQ(s["fmus"]["gain"]["steps"], 100);
+    EXPECT_NEAR(s["final_values"]["integrator.x"].get<double>(), 0.9702, 1e-9);
 }
 
 TEST(Cli, ThirdPartyStyleFmuReproducesItsOwnResult)
