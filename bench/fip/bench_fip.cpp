@@ -281,10 +281,10 @@ int main(int argc, char** argv)
         apply(placements.back());
         const stats native = step_loop("mass_native", false, steps * 10);
         const stats tool = step_loop("mass", false, steps);
-        std::fprintf(stderr, "\nsteps/s: mass_native in process %.0f, mass tool FMU (unix, sync, %s) %.0f\n",
-                     1e6 / native.mean_us, placements.back().name, 1e6 / tool.mean_us);
-        doc["steps_per_s"] = {{"mass_native", 1e6 / native.mean_us},
-                              {"mass_tool", 1e6 / tool.mean_us},
+        std::fprintf(stderr, "\nsteps/s (from the median step): mass_native in process %.0f, mass tool FMU (unix, sync, %s) %.0f\n",
+                     1e6 / native.median_us, placements.back().name, 1e6 / tool.median_us);
+        doc["steps_per_s"] = {{"mass_native", 1e6 / native.median_us},
+                              {"mass_tool", 1e6 / tool.median_us},
                               {"tool_placement", placements.back().name}};
     }
 

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -681,7 +682,7 @@ fmi2Status instance::setup_experiment(bool tolerance_defined, double tolerance, 
     queue_frame(payload_);
     const fmi2Status s = with_sets ? exchange("fmi2SetupExperiment", {verb::set, verb::setup}, config_.tune.call)
                                    : exchange("fmi2SetupExperiment", {verb::setup}, config_.tune.call);
-    if (s <= fmi2Warning) start_ns_ = time_ns_ = to_ns(start);
+    if (s <= fmi2Warning) time_ns_ = to_ns(start);
     ++generation_;
     return s;
 }
@@ -759,7 +760,7 @@ fmi2Status instance::reset()
     if (s <= fmi2Warning) {
         phase_ = phase::instantiated;
         cancelled_.store(false, std::memory_order_relaxed);
-        start_ns_ = time_ns_ = 0;
+        time_ns_ = 0;
         queue_start_values(); // back to the state right after fmi2Instantiate
     }
     return s;

@@ -148,6 +148,8 @@ private:
     void finish_pending();
     /// Closes the connection (and takes it out of the collector's epoll first).
     void close_connection();
+    /// FIP_ASYNC=reader: the per-instance thread's loop.
+    void reader_loop();
 
     std::string name_;
     fmi2CallbackFunctions callbacks_{};
@@ -173,7 +175,6 @@ private:
     std::uint64_t generation_ = 1; ///< bumped whenever cached values may have become stale
     value_lists pending_;          ///< sets not sent yet
     std::vector<int> pending_vars_;
-    std::int64_t start_ns_ = 0;    ///< setup start time
     std::int64_t time_ns_ = 0;     ///< where the tool is: the end of the last completed step
     std::int64_t step_end_ns_ = 0; ///< end of the step in progress
 
@@ -191,7 +192,6 @@ private:
     std::thread reader_;
     std::atomic<std::uint32_t> reader_wake_{0};
     std::atomic<bool> reader_stop_{false};
-    void reader_loop();
     std::atomic<int> step_done_{0}; ///< 1 once the pending step's answer (or failure) is in
     fmi2Status step_status_ = fmi2OK;
     std::chrono::steady_clock::time_point step_deadline_{};

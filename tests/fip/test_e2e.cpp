@@ -181,6 +181,8 @@ TEST(EndToEnd, ToolsExitWhenTheMasterIsKilled)
     const std::string out = (dir / "out").string();
     const pid_t master = ::fork();
     if (master == 0) {
+        // A killed master cannot clean up: keep its extraction and the adapter's directory inside ours.
+        ::setenv("TMPDIR", dir.path().c_str(), 1);
         const std::string exe = test::cosim();
         ::execl(exe.c_str(), exe.c_str(), "run", ssd.c_str(), "--out", out.c_str(), "-q", "--stop", "100000",
                 static_cast<char*>(nullptr));
