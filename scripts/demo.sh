@@ -9,10 +9,15 @@ fi
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 bash scripts/build.sh
-scenario=${1:-scenarios/examples/chain.ssd}
+scenario=${1:-scenarios/vehicle_country.ssd}
 run=$(basename "$scenario" .ssd)
 out=results/$run
 build/bin/adas-cosim run "$scenario" --out "$out"
 # Debian's python3 (with python3-matplotlib), not whatever python3 is first on PATH.
-/usr/bin/python3 scripts/plot_results.py "$out"
+if [ "$scenario" = scenarios/vehicle_country.ssd ]; then
+  /usr/bin/python3 scripts/plot_results.py "$out" --columns vehicle.speed vehicle.engine_rpm vehicle.gear \
+    vehicle.lane_d_left vehicle.lane_d_right vehicle.veh_road_angle driver.steer_driver traffic.leader_gap traffic.vehicles
+else
+  /usr/bin/python3 scripts/plot_results.py "$out"
+fi
 echo "demo: results in $out/ (results.csv, summary.json, plot.png)"

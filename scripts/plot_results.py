@@ -2,6 +2,7 @@
 """Plots every numeric column of RESULTS_DIR/results.csv over time into RESULTS_DIR/plot.png (one panel each)."""
 import argparse
 import csv
+import fnmatch
 import math
 import pathlib
 import sys
@@ -11,6 +12,7 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("results_dir", type=pathlib.Path, help="a run's output directory (holds results.csv)")
     ap.add_argument("--max-panels", type=int, default=12, help="plot at most this many columns")
+    ap.add_argument("--columns", nargs="+", metavar="GLOB", help="plot only columns matching these patterns, in this order")
     args = ap.parse_args()
     csv_path = args.results_dir / "results.csv"
     if not csv_path.is_file():
@@ -33,6 +35,8 @@ def main() -> int:
             columns.append((name, [float(r[i]) for r in data]))
         except ValueError:
             continue  # a String column
+    if args.columns:
+        columns = [c for pattern in args.columns for c in columns if fnmatch.fnmatchcase(c[0], pattern)]
     columns = columns[: args.max_panels]
     if not columns:
         print("plot_results: no numeric columns", file=sys.stderr)
