@@ -1,0 +1,7 @@
+add_executable(bench_vp bench_vp.cpp)
+target_link_libraries(bench_vp PRIVATE adas_vp nlohmann_json::nlohmann_json)
+target_compile_definitions(bench_vp PRIVATE ADAS_FIRMWARE_DIR="${ADAS_FIRMWARE_DIR}")
+get_property(fw GLOBAL PROPERTY ADAS_FIRMWARE)
+if(fw)
+  add_dependencies(bench_vp ${fw})
+endif()

@@ -1,0 +1,125 @@
+// Whole-system tests: real firmware with known results on the VP (Renode style: boot it, check its UART output).
+#include <gtest/gtest.h>
+
+#include <regex>
+
+#include "vp_test_support.h"
+
+using namespace adas;
+using namespace adas::vp;
+using namespace std::chrono_literals;
+
+namespace {
+test::vecu_result run_one(const std::string& fw, sim_duration quantum = 1ms)
+{
+    auto r = test::run_platform(test::config_of({fw}, quantum));
+    return r.at(0);
+}
+void expect_passed(const test::vecu_result& r, const std::string& summary)
+{
+    EXPECT_EQ(r.state, vecu_state::exited) << r.fault;
+    EXPECT_EQ(r.exit_code, 0u) << r.uart;
+    EXPECT_NE(r.uart.find(summary), std::string::npos) << r.uart;
+    EXPECT_EQ(r.uart.find("WRONG"), std::string::npos) << r.uart;
+}
+} // namespace
+
+TEST(Firmware, IntegerArithmetic)
+{
+    const auto r = run_one("int_arith");
+    expect_passed(r, "int_arith: 13/13 ok");
+    EXPECT_NE(r.uart.find("primes<10000     1229 ok"), std::string::npos) << r.uart;
+}
+
+TEST(Firmware, VfpArithmetic)
+{
+    const auto r = run_one("vfp_arith");
+    expect_passed(r, "vfp_arith: 13/13 ok");
+    EXPECT_NE(r.uart.find("sqrt2        1.414213562 ok"), std::string::npos) << r.uart;
+}
+
+TEST(Firmware, MemcpyAndPrintfThroughNewlib)
+{
+    const auto r = run_one("newlib_io");
+    expect_passed(r, "newlib_io: 9/9 ok");
+    EXPECT_NE(r.uart.find("formatted: -42| 3.14|beef|str|1234567890123"), std::string::npos) << r.uart;
+}
+
+TEST(Firmware, TimerInterruptsAtTheRightSimulatedTimes)
+{
+    const auto r = run_one("timer_irq", 100us);
+    ASSERT_EQ(r.state, vecu_state::exited) << r.fault;
+    // The handler traced 0x100 + n at each tick: exactly 1 ms apart (periodic reload, no drift), the first
+    // one 1 ms after the timer was started plus the interrupt entry (a few instructions at 10 ns).
+    std::vector<sim_time> at;
+    for (const auto& t : r.trace)
+        if ((t.value & 0xF00u) == 0x100u) at.push_back(t.time);
+    ASSERT_EQ(at.size(), 10u);
+    for (std::size_t i = 1; i < at.size(); ++i) EXPECT_EQ(at[i] - at[i - 1], sim_duration(1ms)) << "tick " << i;
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(r.uart, m, std::regex("started at ([0-9]+) ns"))) << r.uart;
+    const sim_time started{sim_duration{std::stoll(m[1])}};
+    EXPECT_GE(at[0] - started, sim_duration(1ms));
+    EXPECT_LT(at[0] - started, sim_duration(1ms + 10us)) << "interrupt latency";
+    // The firmware's own view agrees.
+    EXPECT_NE(r.uart.find("tick 9 at "), std::string::npos);
+}
+
+TEST(Firmware, TimerTimesDoNotDependOnTheQuantum)
+{
+    const auto a = run_one("timer_irq", 13us);
+    const auto b = run_one("timer_irq", 2ms);
+    EXPECT_EQ(a.uart, b.uart);
+    EXPECT_EQ(a.instructions, b.instructions);
+    EXPECT_EQ(a.local_time, b.local_time);
+}
+
+TEST(Firmware, NestedInterruptsByVicPriority)
+{
+    const auto r = run_one("nested_irq", 100us);
+    ASSERT_EQ(r.state, vecu_state::exited) << r.fault;
+    // Phase 1: the high-priority timer preempts the low handler (10 30 40 20). Phase 2: the low one waits
+    // for the high handler to finish (31 41 11 21).
+    EXPECT_NE(r.uart.find("10 30 40 20 31 41 11 21"), std::string::npos) << r.uart;
+    std::vector<std::uint32_t> order;
+    for (const auto& t : r.trace) order.push_back(t.value);
+    EXPECT_EQ(order, (std::vector<std::uint32_t>{0x10, 0x30, 0x40, 0x20, 0x31, 0x41, 0x11, 0x21}));
+}
+
+TEST(Firmware, WfiIdleSkipsTimeInsteadOfSpinning)
+{
+    const auto r = run_one("wfi_idle");
+    ASSERT_EQ(r.state, vecu_state::exited) << r.fault;
+    EXPECT_NE(r.uart.find("wfi_idle: 100 ticks"), std::string::npos) << r.uart;
+    // One simulated second (100 ticks of 10 ms) at 100 MHz = 1e8 cycles, nearly all of them skipped.
+    EXPECT_GE(r.local_time, sim_time{1s});
+    EXPECT_LT(r.local_time, sim_time{1s + 1ms});
+    EXPECT_GT(static_cast<double>(r.idle_cycles) / static_cast<double>(r.cycles), 0.999);
+    EXPECT_LT(r.instructions, 200'000u) << "the CPU executed only the handlers and the boot code";
+}
+
+TEST(Firmware, TwoVecusAtOnce)
+{
+    auto c = test::config_of({"int_arith", "vfp_arith"}, 100us, "per-vecu-threads", 2);
+    c.vecus[1].cpu.clock_hz = 50'000'000;
+    const auto r = test::run_platform(c);
+    ASSERT_EQ(r.size(), 2u);
+    expect_passed(r[0], "int_arith: 13/13 ok");
+    expect_passed(r[1], "vfp_arith: 13/13 ok");
+    // ecu1 runs at half the clock: each instruction takes 20 ns.
+    EXPECT_EQ(r[1].local_time, sim_time{r[1].cycles * 20ns});
+}
+
+TEST(Firmware, RunUntilStopsExactlyAtTheRequestedTime)
+{
+    platform p(test::config_of({"bench_idle"}, 1ms));
+    p.run_until(sim_time{2500us}); // not a multiple of the quantum: the last quantum is shortened
+    EXPECT_EQ(p.time(), sim_time{2500us});
+    EXPECT_GE(p.vecus()[0]->stats().local_time, sim_time{2500us});
+    std::vector<sim_time> boundaries;
+    p.on_quantum_boundary([&](sim_time t) { boundaries.push_back(t); });
+    p.run_until(sim_time{4us + 4ms});
+    // Boundaries stay on multiples of the quantum.
+    EXPECT_EQ(boundaries, (std::vector<sim_time>{sim_time{3ms}, sim_time{4ms}, sim_time{4ms + 4us}}));
+    EXPECT_EQ(to_sim_duration(sc_core::sc_time_stamp()), sim_duration(4ms + 4us)) << "the kernel follows";
+}

@@ -1,0 +1,289 @@
+// The peripheral models as SystemC/TLM units: driven through b_transport with annotated times, asserting
+// register values, IRQ lines and event times. Also the register bank's tagging and the memory map.
+#include <gtest/gtest.h>
+
+#include <chrono>
+
+#include "adas/vp/memory_map.h"
+#include "adas/vp/router.h"
+#include "adas/vp/sysctrl.h"
+#include "adas/vp/timer_sp804.h"
+#include "adas/vp/uart_pl011.h"
+#include "adas/vp/vic_pl190.h"
+#include "bsp/memory_map.h"
+#include "vp_test_support.h"
+
+using namespace adas;
+using namespace adas::vp;
+using namespace std::chrono_literals;
+
+namespace {
+
+sim_time at(sim_duration d) { return sim_time{d}; }
+
+/// A fresh kernel, a vECU context and a driver bound to one peripheral.
+class PeripheralTest : public ::testing::Test {
+protected:
+    void SetUp() override { prepare_kernel(); }
+    template <class P>
+    void attach(P& target)
+    {
+        driver = std::make_unique<test::tlm_driver>("driver", ctx);
+        driver->out.bind(target.in);
+        sc_core::sc_start(sc_core::SC_ZERO_TIME); // elaboration: resolves the bindings
+    }
+    vecu_context ctx{"ecu0"};
+    std::unique_ptr<test::tlm_driver> driver;
+};
+
+} // namespace
+
+TEST(MemoryMap, BspHeaderAgreesWithTheVp)
+{
+    namespace mm = memory_map;
+    EXPECT_EQ(SYSCTRL_BASE, mm::sysctrl_base);
+    EXPECT_EQ(CAN0_BASE, mm::can0_base);
+    EXPECT_EQ(VIC_BASE, mm::vic_base);
+    EXPECT_EQ(TIMER01_BASE, mm::timer01_base);
+    EXPECT_EQ(TIMER23_BASE, mm::timer23_base);
+    EXPECT_EQ(UART0_BASE, mm::uart0_base);
+    EXPECT_EQ(IRQ_TIMER01, mm::irq_timer01);
+    EXPECT_EQ(IRQ_TIMER23, mm::irq_timer23);
+    EXPECT_EQ(IRQ_UART0, mm::irq_uart0);
+    EXPECT_EQ(IRQ_CAN0, mm::irq_can0);
+    EXPECT_EQ(TIMCLK_HZ, mm::timclk_hz);
+    EXPECT_EQ(SYSCTRL_ID_VALUE, sysctrl::id_value);
+}
+
+TEST_F(PeripheralTest, UnimplementedOffsetsAndBitsAreLoggedOnce)
+{
+    uart_pl011 uart("uart0", ctx);
+    attach(uart);
+    EXPECT_EQ(driver->read(0x100), 0u); // nothing there
+    driver->read(0x100);
+    driver->write(0x048, 0x3); // DMACR: DMA not modelled
+    driver->write(0x018, 0x1); // FR is read-only
+    const std::string log = ctx.log_history();
+    EXPECT_NE(log.find("read of unimplemented offset 0x100 returns 0"), std::string::npos) << log;
+    EXPECT_EQ(log.find("0x100"), log.rfind("0x100")) << "logged twice:\n" << log;
+    EXPECT_NE(log.find("DMACR sets unimplemented bits 0x00000003"), std::string::npos) << log;
+    EXPECT_NE(log.find("read-only register FR"), std::string::npos) << log;
+    EXPECT_NE(log.find("ecu0.uart0: warning"), std::string::npos) << log;
+}
+
+TEST_F(PeripheralTest, Pl011TransmitsBytesAndRaisesItsInterrupts)
+{
+    uart_pl011 uart("uart0", ctx);
+    irq_input line;
+    uart.irq.bind(line);
+    attach(uart);
+    EXPECT_EQ(driver->read(0xFE0), 0x11u); // PrimeCell IDs
+    EXPECT_EQ(driver->read(0xFF0), 0x0Du);
+    EXPECT_EQ(driver->read(0x018) & 0x90u, 0x90u); // TXFE | RXFE
+    driver->write(0x030, 0x301);                   // UARTEN | TXE | RXE
+    for (char c : std::string("hi\n")) driver->write(0x000, static_cast<unsigned char>(c), at(1us), 1);
+    EXPECT_EQ(uart.take_output(), "hi\n");
+    EXPECT_FALSE(line.level());
+    driver->write(0x038, uart_pl011::int_tx); // TX interrupt enabled: the FIFO is empty
+    EXPECT_TRUE(line.level());
+    driver->write(0x044, uart_pl011::int_tx); // ICR
+    EXPECT_FALSE(line.level());
+    // Receive: RXIM, a byte arrives, the firmware reads it.
+    driver->write(0x038, uart_pl011::int_rx);
+    uart.receive("ok");
+    EXPECT_TRUE(line.level());
+    EXPECT_EQ(driver->read(0x018) & 0x10u, 0u); // RXFE clear
+    EXPECT_EQ(driver->read(0x000), static_cast<std::uint32_t>('o'));
+    EXPECT_EQ(driver->read(0x000), static_cast<std::uint32_t>('k'));
+    EXPECT_FALSE(line.level());
+    EXPECT_EQ(driver->read(0x000), 0u);
+}
+
+TEST_F(PeripheralTest, Pl190PrioritiesMaskLowerRequestsUntilEndOfService)
+{
+    vic_pl190 vic("vic", ctx);
+    irq_input irq, fiq;
+    vic.irq.bind(irq);
+    vic.fiq.bind(fiq);
+    attach(vic);
+    EXPECT_EQ(driver->read(0xFE0), 0x90u);
+    driver->write(0x100, 0xA000); // slot 0: source 5 (high)
+    driver->write(0x200, 0x20 | 5);
+    driver->write(0x104, 0xB000); // slot 1: source 4 (low)
+    driver->write(0x204, 0x20 | 4);
+    driver->write(0x034, 0xD000); // default vector
+    driver->write(0x010, (1u << 4) | (1u << 5) | (1u << 9));
+
+    vic.source[4].drive(true);
+    EXPECT_TRUE(irq.level());
+    EXPECT_EQ(driver->read(0x000), 1u << 4);  // IRQSTATUS
+    EXPECT_EQ(driver->read(0x030), 0xB000u);  // acknowledge the low one
+    EXPECT_EQ(vic.current_priority(), 1u);
+    EXPECT_FALSE(irq.level()) << "the low priority is in service: masked";
+    vic.source[5].drive(true);
+    EXPECT_TRUE(irq.level()) << "a higher priority preempts";
+    EXPECT_EQ(driver->read(0x030), 0xA000u);
+    EXPECT_EQ(vic.current_priority(), 0u);
+    EXPECT_FALSE(irq.level());
+    vic.source[5].drive(false);
+    driver->write(0x030, 0); // end of the high one: back to the low one's level
+    EXPECT_EQ(vic.current_priority(), 1u);
+    EXPECT_FALSE(irq.level()) << "source 4 is still in service";
+    driver->write(0x030, 0);
+    EXPECT_EQ(vic.current_priority(), 17u);
+    EXPECT_TRUE(irq.level()) << "source 4 is still asserted";
+    vic.source[4].drive(false);
+    EXPECT_FALSE(irq.level());
+
+    // A source without a vector slot uses the default vector.
+    vic.source[9].drive(true);
+    EXPECT_EQ(driver->read(0x030), 0xD000u);
+    EXPECT_EQ(vic.current_priority(), 16u);
+    driver->write(0x030, 0);
+    vic.source[9].drive(false);
+
+    // Software interrupts and FIQ selection.
+    driver->write(0x018, 1u << 5); // SOFTINT
+    EXPECT_TRUE(irq.level());
+    EXPECT_EQ(driver->read(0x008), 1u << 5); // RAWINTR
+    driver->write(0x01C, 1u << 5);
+    EXPECT_FALSE(irq.level());
+    driver->write(0x00C, 1u << 4); // source 4 → FIQ
+    vic.source[4].drive(true);
+    EXPECT_TRUE(fiq.level());
+    EXPECT_FALSE(irq.level());
+    EXPECT_EQ(driver->read(0x004), 1u << 4); // FIQSTATUS
+    driver->write(0x014, 1u << 4);           // INTENCLEAR
+    EXPECT_FALSE(fiq.level());
+}
+
+TEST_F(PeripheralTest, Sp804PeriodicTimerExpiresAtExactTimes)
+{
+    timer_sp804 timer("timer01", ctx, 1'000'000);
+    irq_input line;
+    timer.irq.bind(line);
+    attach(timer);
+    EXPECT_EQ(driver->read(0xFE0), 0x04u);
+    EXPECT_EQ(driver->read(0x08), 0x20u); // control reset value: IntEnable
+    const sim_time t0 = at(5us);
+    driver->write(0x00, 1000, t0);       // Load: 1000 ticks = 1 ms
+    driver->write(0x08, 0xE2, t0);       // enable, periodic, IntEnable, 32-bit
+    EXPECT_EQ(ctx.events().next(), t0 + 1ms);
+    EXPECT_EQ(driver->read(0x04, t0 + 250us), 750u); // lazily computed counter
+    EXPECT_EQ(driver->read(0x04, t0 + 250500ns), 750u);
+    ctx.events().run_due(t0 + 1ms);
+    EXPECT_TRUE(line.level());
+    EXPECT_EQ(driver->read(0x10, t0 + 1ms), 1u); // RIS
+    EXPECT_EQ(driver->read(0x14, t0 + 1ms), 1u); // MIS
+    driver->write(0x0C, 1, t0 + 1ms + 3us);      // IntClr
+    EXPECT_FALSE(line.level());
+    EXPECT_EQ(ctx.events().next(), t0 + 2ms) << "periodic: reloads without drift";
+    EXPECT_EQ(driver->read(0x04, t0 + 1500us), 500u);
+    // BGLoad changes the next period only.
+    driver->write(0x18, 100, t0 + 1600us);
+    EXPECT_EQ(ctx.events().next(), t0 + 2ms);
+    ctx.events().run_due(t0 + 2ms);
+    EXPECT_EQ(ctx.events().next(), t0 + 2100us);
+    // Disabling freezes the counter.
+    driver->write(0x08, 0x62, t0 + 2050us);
+    EXPECT_FALSE(ctx.events().next().has_value());
+    EXPECT_EQ(driver->read(0x04, t0 + 5ms), 50u);
+}
+
+TEST_F(PeripheralTest, Sp804OneShotPrescaleAnd16BitModes)
+{
+    timer_sp804 timer("timer23", ctx, 1'000'000);
+    irq_input line;
+    timer.irq.bind(line);
+    attach(timer);
+    // Timer 2 (offset 0x20): one-shot, prescale 16, 32-bit: 10 ticks of 16 µs.
+    driver->write(0x20, 10, at(0us));
+    driver->write(0x28, 0x80 | 0x20 | 0x04 | 0x02 | 0x01, at(0us));
+    EXPECT_EQ(ctx.events().next(), at(160us));
+    ctx.events().run_due(at(160us));
+    EXPECT_TRUE(line.level());
+    EXPECT_FALSE(ctx.events().next().has_value()) << "one-shot stops at zero";
+    EXPECT_EQ(driver->read(0x24, at(1ms)), 0u);
+    driver->write(0x2C, 1, at(1ms));
+    EXPECT_FALSE(line.level());
+    // Timer 1: free-running 16-bit wraps to 0xFFFF; with interrupts masked the line stays low.
+    driver->write(0x00, 3, at(1ms));
+    driver->write(0x08, 0x80, at(1ms)); // enable, free-running, 16-bit, no IntEnable
+    EXPECT_EQ(ctx.events().next(), at(1003us));
+    ctx.events().run_due(at(1003us));
+    EXPECT_FALSE(line.level());
+    EXPECT_EQ(driver->read(0x10, at(1003us)), 1u);
+    EXPECT_EQ(driver->read(0x04, at(1004us)), 0xFFFEu);
+    EXPECT_EQ(ctx.events().next(), at(1003us) + 65535us);
+}
+
+namespace {
+/// A SystemC testbench: an SC_THREAD that waits and accesses the timer at the kernel time.
+struct timer_bench : sc_core::sc_module {
+    SC_HAS_PROCESS(timer_bench);
+    timer_bench(sc_core::sc_module_name n, test::tlm_driver& d) : sc_core::sc_module(n), drv(d) { SC_THREAD(run); }
+    void run()
+    {
+        const auto now = [] { return kernel_time(); };
+        drv.ctx.set_quantum_start(now());
+        drv.write(0x00, 100, now());
+        drv.write(0x08, 0xE2, now());
+        for (int i = 0; i < 3; ++i) {
+            sc_core::wait(sc_core::sc_time(30, sc_core::SC_US));
+            drv.ctx.set_quantum_start(now());
+            values.push_back(drv.read(0x04, now()));
+        }
+    }
+    test::tlm_driver& drv;
+    std::vector<std::uint32_t> values;
+};
+} // namespace
+
+TEST_F(PeripheralTest, Sp804TimerWithAnSCThreadAndKernelTime)
+{
+    timer_sp804 timer("timer01", ctx, 1'000'000);
+    test::tlm_driver drv("driver", ctx);
+    drv.out.bind(timer.in);
+    timer_bench bench("bench", drv);
+    sc_core::sc_start(sc_core::sc_time(100, sc_core::SC_US));
+    EXPECT_EQ(bench.values, (std::vector<std::uint32_t>{70u, 40u, 10u}));
+    EXPECT_EQ(ctx.events().next(), at(100us));
+}
+
+TEST_F(PeripheralTest, SysctrlCountsCyclesTracesAndExits)
+{
+    std::optional<std::uint32_t> exit_code;
+    sysctrl sc("sysctrl", ctx, quantum_keeper(100'000'000), 16u << 20, [&](std::uint32_t c) { exit_code = c; });
+    attach(sc);
+    EXPECT_EQ(driver->read(0x00), sysctrl::id_value);
+    EXPECT_EQ(driver->read(0x20), 100'000'000u);
+    EXPECT_EQ(driver->read(0x24), 16u << 20);
+    ctx.set_quantum_start(at(50s));
+    const sim_time t = at(50s + 1us);
+    EXPECT_EQ(driver->read(0x0C, t), static_cast<std::uint32_t>(5'000'000'100ull)); // CYCLE_LO latches HI
+    EXPECT_EQ(driver->read(0x10, at(60s)), 1u);                                      // the latched high word
+    EXPECT_EQ(driver->read(0x14, t), static_cast<std::uint32_t>(50'000'001'000ull));
+    EXPECT_EQ(driver->read(0x18, t), static_cast<std::uint32_t>(50'000'001'000ull >> 32));
+    driver->write(0x1C, 0xCAFE, t);
+    const auto trace = sc.take_trace();
+    ASSERT_EQ(trace.size(), 1u);
+    EXPECT_EQ(trace[0].value, 0xCAFEu);
+    EXPECT_EQ(trace[0].time, t);
+    driver->write(0x08, 7, t);
+    EXPECT_EQ(exit_code, 7u);
+}
+
+TEST_F(PeripheralTest, RouterDecodesAndRejectsHoles)
+{
+    router bus("bus");
+    sysctrl sc("sysctrl", ctx, quantum_keeper(100'000'000), 1u << 20, nullptr);
+    uart_pl011 uart("uart0", ctx);
+    bus.map(memory_map::sysctrl_base, 0x1000, sc.in, "sysctrl");
+    bus.map(memory_map::uart0_base, 0x1000, uart.in, "uart0");
+    EXPECT_THROW(bus.map(memory_map::uart0_base + 0x800, 0x1000, uart.in, "again"), adas::error);
+    attach(bus);
+    EXPECT_EQ(driver->read(memory_map::sysctrl_base), sysctrl::id_value);
+    EXPECT_EQ(driver->read(memory_map::uart0_base + 0xFE0), 0x11u);
+    driver->read(0x2000'0000);
+    EXPECT_EQ(driver->last_status, tlm::TLM_ADDRESS_ERROR_RESPONSE);
+}

@@ -1,0 +1,85 @@
+#include "adas/vp/platform.h"
+
+#include <chrono>
+#include <limits>
+
+#include "adas/core/error.h"
+#include "adas/vp/kernel.h"
+
+namespace adas::vp {
+
+platform::platform(const platform_config& config) : config_(config)
+{
+    if (config_.vecus.empty()) throw error("platform has no vECUs");
+    if (config_.quantum.count() <= 0) throw error("platform quantum must be positive");
+    prepare_kernel();
+    const bool several = config_.vecus.size() > 1;
+    for (auto vc : config_.vecus) {
+        if (several && vc.uart.console && vc.uart.console_prefix.empty()) vc.uart.console_prefix = vc.name + "| ";
+        vecus_.push_back(std::make_unique<vecu>(vc.name.c_str(), vc));
+        vecu_ptrs_.push_back(vecus_.back().get());
+    }
+    strategy_ = make_sync_strategy(config_.strategy, static_cast<unsigned>(vecus_.size()), config_.threads, config_.spin);
+    // Elaboration: resolves the socket bindings and maps memory into the CPUs (cpu::end_of_elaboration).
+    sc_core::sc_start(sc_core::SC_ZERO_TIME);
+    now_ = kernel_time();
+}
+
+platform::~platform()
+{
+    try {
+        finish();
+    } catch (...) {
+    }
+    strategy_.reset(); // join the workers before the vECUs go
+}
+
+bool platform::finished() const
+{
+    for (const auto* v : vecu_ptrs_)
+        if (v->state() == vecu_state::running) return false;
+    return true;
+}
+
+vecu& platform::find(const std::string& name) const
+{
+    for (auto* v : vecu_ptrs_)
+        if (v->name() == name) return *v;
+    throw error("platform has no vECU named '" + name + "'");
+}
+
+void platform::run_until(sim_time t)
+{
+    const auto wall0 = std::chrono::steady_clock::now();
+    const auto q = config_.quantum.count();
+    while (now_ < t && !finished() && !stop_requested_.load()) {
+        // Boundaries sit at multiples of the quantum, so how a caller slices run_until() does not move them.
+        sim_time end{sim_duration{(now_.time_since_epoch().count() / q + 1) * q}};
+        if (end > t) end = t;
+        for (auto* v : vecu_ptrs_) v->begin_quantum(now_);
+        strategy_->run_quantum(vecu_ptrs_, end);
+        // The kernel follows; SystemC models (later: the CAN bus) run at the boundary, on this thread.
+        sc_core::sc_start(to_sc_time(end - now_));
+        now_ = end;
+        ++quanta_;
+        for (auto* v : vecu_ptrs_) v->end_quantum();
+        for (auto& h : hooks_) h(now_);
+    }
+    wall_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+}
+
+void platform::run(std::optional<sim_time> limit)
+{
+    // Without a limit: in slices, so that finished() and stop requests are seen at every boundary anyway.
+    const sim_time forever{sim_duration{std::numeric_limits<std::int64_t>::max() / 2}};
+    run_until(limit.value_or(forever));
+}
+
+void platform::finish()
+{
+    if (finished_output_) return;
+    finished_output_ = true;
+    for (auto* v : vecu_ptrs_) v->finish();
+}
+
+} // namespace adas::vp

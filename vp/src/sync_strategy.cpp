@@ -1,0 +1,239 @@
+#include "adas/vp/sync_strategy.h"
+
+#include <algorithm>
+#include <atomic>
+#include <condition_variable>
+#include <exception>
+#include <mutex>
+#include <thread>
+
+#include "adas/core/error.h"
+#include "adas/vp/vecu.h"
+
+namespace adas::vp {
+
+namespace {
+
+inline void cpu_relax()
+{
+#if defined(__x86_64__) || defined(__i386__)
+    __builtin_ia32_pause();
+#endif
+}
+
+class single_thread final : public sync_strategy {
+public:
+    std::string name() const override { return "single-thread"; }
+    unsigned threads() const override { return 1; }
+    void run_quantum(const std::vector<vecu*>& vecus, sim_time end) override
+    {
+        for (auto* v : vecus) v->run_until(end);
+    }
+};
+
+/// Waits until `done()`: pause-spins briefly, then yield-spins (an oversubscribed host gives the core away)
+/// until `spin` has passed, then calls `block()`.
+template <class Done, class Block>
+void spin_then_block(std::chrono::microseconds spin, Done done, Block block)
+{
+    const auto start = std::chrono::steady_clock::now();
+    for (unsigned n = 0; !done(); ++n) {
+        if (n < 256) {
+            cpu_relax();
+            continue;
+        }
+        if ((n & 15) == 0 && std::chrono::steady_clock::now() - start > spin) {
+            block();
+            return;
+        }
+        std::this_thread::yield();
+    }
+}
+
+/// Spin-then-block barrier hand-off between the SystemC thread and T − 1 workers.
+///
+/// Adaptive mode measures instead of guessing: each thread times its own share of the work. In parallel mode
+/// the hand-off cost is a quantum's wall time minus its largest share, and the threads' gain is the sum of the
+/// shares minus the wall time; when the smoothed gain turns negative, running the vECUs in turn is faster and
+/// the next quanta do that (the workers go to sleep). There each vECU is timed, and threads come back when the
+/// largest share plus the measured hand-off cost is clearly below the sum. Every 4096 sequential quanta a few
+/// parallel ones re-measure the hand-off cost (it changes with the host's load).
+class per_vecu_threads final : public sync_strategy {
+public:
+    per_vecu_threads(unsigned threads, std::chrono::microseconds spin, bool adaptive)
+        : threads_(threads), spin_(spin), adaptive_(adaptive), errors_(threads), busy_s_(threads, 0.0), seq_share_(threads, 0.0)
+    {
+        for (unsigned k = 1; k < threads_; ++k) workers_.emplace_back([this, k] { worker(k); });
+    }
+    ~per_vecu_threads() override
+    {
+        stop_.store(true);
+        publish();
+        for (auto& t : workers_) t.join();
+    }
+    std::string name() const override { return adaptive_ ? "adaptive" : "per-vecu-threads"; }
+    unsigned threads() const override { return threads_; }
+
+    void run_quantum(const std::vector<vecu*>& vecus, sim_time end) override
+    {
+        using clock = std::chrono::steady_clock;
+        if (!adaptive_) {
+            run_parallel(vecus, end);
+            return;
+        }
+        // Decisions use smoothed gains (exponential averages over ~16 quanta), so one slow quantum (a
+        // translation burst, the host scheduling something else) does not flip the mode.
+        if (sequential_) {
+            std::vector<double>& share = seq_share_;
+            std::fill(share.begin(), share.end(), 0.0);
+            double total = 0;
+            for (std::size_t i = 0; i < vecus.size(); ++i) {
+                const auto t0 = clock::now();
+                vecus[i]->run_until(end);
+                const double w = std::chrono::duration<double>(clock::now() - t0).count();
+                share[i % threads_] += w;
+                total += w;
+            }
+            const double largest = *std::max_element(share.begin(), share.end());
+            gain_s_ = 0.94 * gain_s_ + 0.06 * (total - (largest + handoff_s_)); // what threads would save
+            if ((++streak_ > 16 && gain_s_ > 0.2 * total) || ++sequential_quanta_ % 4096 == 0) switch_mode(false);
+            return;
+        }
+        const auto t0 = clock::now();
+        run_parallel(vecus, end);
+        const double wall = std::chrono::duration<double>(clock::now() - t0).count();
+        // The first parallel quanta after sequential ones wake sleeping workers: not the steady hand-off cost.
+        if (++streak_ <= 2) return;
+        double largest = 0, total = 0;
+        for (double b : busy_s_) {
+            largest = std::max(largest, b);
+            total += b;
+        }
+        const double handoff = std::max(0.0, wall - largest);
+        handoff_s_ = 0.94 * handoff_s_ + 0.06 * std::min(handoff, 4 * handoff_s_ + 1e-6); // outliers clipped
+        gain_s_ = 0.94 * gain_s_ + 0.06 * (total - wall); // what the threads saved
+        if (streak_ > 16 && gain_s_ < 0) switch_mode(true);
+    }
+
+private:
+    void switch_mode(bool sequential)
+    {
+        sequential_ = sequential;
+        streak_ = 0;
+        gain_s_ = 0;
+    }
+
+    void run_parallel(const std::vector<vecu*>& vecus, sim_time end)
+    {
+        job_vecus_ = &vecus;
+        job_end_ = end;
+        pending_.store(static_cast<int>(threads_) - 1);
+        publish();
+        run_share(0);
+        wait_done();
+        for (auto& e : errors_)
+            if (e) {
+                auto ex = e;
+                for (auto& x : errors_) x = nullptr;
+                std::rethrow_exception(ex);
+            }
+    }
+
+    void publish()
+    {
+        generation_.fetch_add(1);
+        if (sleepers_.load() > 0) {
+            std::lock_guard<std::mutex> lk(m_);
+            start_cv_.notify_all();
+        }
+    }
+
+    void run_share(unsigned k)
+    {
+        const auto t0 = std::chrono::steady_clock::now();
+        try {
+            const auto& v = *job_vecus_;
+            for (std::size_t i = k; i < v.size(); i += threads_) v[i]->run_until(job_end_);
+        } catch (...) {
+            errors_[k] = std::current_exception();
+        }
+        busy_s_[k] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    }
+
+    void worker(unsigned k)
+    {
+        std::uint64_t seen = 0;
+        for (;;) {
+            // Wait for the next quantum: spin first (a blocking wake-up on another core is slow), then block.
+            spin_then_block(
+                spin_, [&] { return generation_.load(std::memory_order_acquire) != seen; },
+                [&] {
+                    std::unique_lock<std::mutex> lk(m_);
+                    sleepers_.fetch_add(1);
+                    start_cv_.wait(lk, [&] { return generation_.load() != seen; });
+                    sleepers_.fetch_sub(1);
+                });
+            seen = generation_.load(std::memory_order_acquire);
+            if (stop_.load()) return;
+            run_share(k);
+            if (pending_.fetch_sub(1) == 1 && caller_sleeping_.load()) {
+                std::lock_guard<std::mutex> lk(m_);
+                done_cv_.notify_one();
+            }
+        }
+    }
+
+    void wait_done()
+    {
+        spin_then_block(
+            spin_, [&] { return pending_.load(std::memory_order_acquire) == 0; },
+            [&] {
+                std::unique_lock<std::mutex> lk(m_);
+                caller_sleeping_.store(true);
+                done_cv_.wait(lk, [&] { return pending_.load() == 0; });
+                caller_sleeping_.store(false);
+            });
+    }
+
+    unsigned threads_;
+    std::chrono::microseconds spin_;
+    bool adaptive_;
+    bool sequential_ = false;
+    std::uint64_t sequential_quanta_ = 0;
+    unsigned streak_ = 0;      ///< quanta since the last mode switch
+    double gain_s_ = 0;        ///< smoothed time the current mode saves (parallel) or would save (sequential)
+    double handoff_s_ = 30e-6; ///< smoothed hand-off cost of a parallel quantum (a blocking wake-up to start with)
+    std::vector<std::thread> workers_;
+    std::vector<std::exception_ptr> errors_;
+    std::vector<double> busy_s_;    ///< each thread's time in run_until() during the last parallel quantum
+    std::vector<double> seq_share_; ///< the same, estimated from the vECUs' times in a sequential quantum
+    const std::vector<vecu*>* job_vecus_ = nullptr;
+    sim_time job_end_{};
+    std::atomic<std::uint64_t> generation_{0};
+    std::atomic<int> pending_{0};
+    std::atomic<int> sleepers_{0};
+    std::atomic<bool> caller_sleeping_{false};
+    std::atomic<bool> stop_{false};
+    std::mutex m_;
+    std::condition_variable start_cv_, done_cv_;
+};
+
+} // namespace
+
+std::vector<std::string> sync_strategy_names() { return {"per-vecu-threads", "single-thread", "adaptive"}; }
+
+std::unique_ptr<sync_strategy> make_sync_strategy(const std::string& name, unsigned vecus, unsigned threads,
+                                                  std::chrono::microseconds spin)
+{
+    if (name == "single-thread") return std::make_unique<single_thread>();
+    if (name == "per-vecu-threads" || name == "adaptive") {
+        unsigned t = threads;
+        if (t == 0) t = std::max(1u, std::min(vecus, std::thread::hardware_concurrency()));
+        t = std::max(1u, std::min(t, std::max(vecus, 1u))); // more threads than vECUs would only idle
+        if (t == 1) return std::make_unique<single_thread>();
+        return std::make_unique<per_vecu_threads>(t, spin, name == "adaptive");
+    }
+    throw error("unknown sync strategy '" + name + "' (use per-vecu-threads, single-thread or adaptive)");
+}
+
+} // namespace adas::vp
