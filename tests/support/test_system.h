@@ -6,29 +6,11 @@
 #include <string>
 #include <vector>
 
-#include <unistd.h>
+#include "temp_dir.h"
 
 namespace adas::test {
 
-/// A fresh temporary directory, removed at destruction.
-class temp_dir {
-public:
-    temp_dir()
-    {
-        std::string templ = (std::filesystem::temp_directory_path() / "adas-test-XXXXXX").string();
-        path_ = ::mkdtemp(templ.data());
-    }
-    ~temp_dir()
-    {
-        std::error_code ec;
-        std::filesystem::remove_all(path_, ec);
-    }
-    const std::filesystem::path& path() const { return path_; }
-    std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
-
-private:
-    std::filesystem::path path_;
-};
+using test_support::temp_dir;
 
 /// Path of a test FMU (zip) built into build/fmus.
 inline std::string fmu(const std::string& name) { return std::string(ADAS_TEST_FMU_DIR) + "/" + name + ".fmu"; }

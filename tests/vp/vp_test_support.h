@@ -12,28 +12,11 @@
 #include <tlm_utils/simple_initiator_socket.h>
 
 #include "adas/vp/platform.h"
+#include "../support/temp_dir.h"
 
 namespace adas::vp::test {
 
-/// A fresh temporary directory, removed at destruction.
-class temp_dir {
-public:
-    temp_dir()
-    {
-        std::string templ = (std::filesystem::temp_directory_path() / "adas-vp-test-XXXXXX").string();
-        path_ = ::mkdtemp(templ.data());
-    }
-    ~temp_dir()
-    {
-        std::error_code ec;
-        std::filesystem::remove_all(path_, ec);
-    }
-    const std::filesystem::path& path() const { return path_; }
-    std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
-
-private:
-    std::filesystem::path path_;
-};
+using adas::test_support::temp_dir;
 
 /// build/firmware/<name>.elf
 inline std::filesystem::path firmware(const std::string& name) { return std::filesystem::path(ADAS_FIRMWARE_DIR) / (name + ".elf"); }
