@@ -23,6 +23,7 @@ platform::platform(const platform_config& config) : config_(config)
     // Elaboration: resolves the socket bindings and maps memory into the CPUs (cpu::end_of_elaboration).
     sc_core::sc_start(sc_core::SC_ZERO_TIME);
     now_ = kernel_time();
+    for (auto* v : vecu_ptrs_) v->begin_quantum(now_); // later quanta start where the previous one ended
 }
 
 platform::~platform()
@@ -56,7 +57,6 @@ void platform::run_until(sim_time t)
         // Boundaries sit at multiples of the quantum, so how a caller slices run_until() does not move them.
         sim_time end{sim_duration{(now_.time_since_epoch().count() / q + 1) * q}};
         if (end > t) end = t;
-        for (auto* v : vecu_ptrs_) v->begin_quantum(now_);
         strategy_->run_quantum(vecu_ptrs_, end);
         // The kernel follows; SystemC models (later: the CAN bus) run at the boundary, on this thread.
         sc_core::sc_start(to_sc_time(end - now_));

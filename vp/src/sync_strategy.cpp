@@ -31,22 +31,30 @@ public:
     }
 };
 
-/// Waits until `done()`: pause-spins briefly, then yield-spins (an oversubscribed host gives the core away)
-/// until `spin` has passed, then calls `block()`.
+/// Waits until `done()`: pause-spins for up to `spin` / 2 (at most 25 µs), then yield-spins (an oversubscribed host
+/// gives the core to the thread we wait for) until `spin` has passed, then calls `block()`. The pause phase is
+/// long on purpose: a sched_yield costs 1–2 µs on the virtual machines we measured, more than a whole short
+/// quantum's hand-off, so yielding early made the wake-up late.
 template <class Done, class Block>
 void spin_then_block(std::chrono::microseconds spin, Done done, Block block)
 {
-    const auto start = std::chrono::steady_clock::now();
-    for (unsigned n = 0; !done(); ++n) {
-        if (n < 256) {
+    using clock = std::chrono::steady_clock;
+    const auto start = clock::now();
+    const auto pause_phase = std::min(spin / 2, std::chrono::microseconds{25});
+    bool yielding = false;
+    for (unsigned n = 1; !done(); ++n) {
+        if (yielding || (n & 63) == 0) { // a clock read costs ~30 ns, a yield ~2 µs, a pause ~30 ns
+            const auto waited = clock::now() - start;
+            if (waited > spin) {
+                block();
+                return;
+            }
+            yielding = waited > pause_phase;
+        }
+        if (yielding)
+            std::this_thread::yield();
+        else
             cpu_relax();
-            continue;
-        }
-        if ((n & 15) == 0 && std::chrono::steady_clock::now() - start > spin) {
-            block();
-            return;
-        }
-        std::this_thread::yield();
     }
 }
 
@@ -60,8 +68,8 @@ void spin_then_block(std::chrono::microseconds spin, Done done, Block block)
 /// parallel ones re-measure the hand-off cost (it changes with the host's load).
 class per_vecu_threads final : public sync_strategy {
 public:
-    per_vecu_threads(unsigned threads, std::chrono::microseconds spin, bool adaptive)
-        : threads_(threads), spin_(spin), adaptive_(adaptive), errors_(threads), busy_s_(threads, 0.0), seq_share_(threads, 0.0)
+    per_vecu_threads(unsigned vecus, unsigned threads, std::chrono::microseconds spin, bool adaptive)
+        : threads_(threads), spin_(spin), adaptive_(adaptive), errors_(vecus), busy_s_(threads), seq_share_(threads, 0.0)
     {
         for (unsigned k = 1; k < threads_; ++k) workers_.emplace_back([this, k] { worker(k); });
     }
@@ -105,7 +113,7 @@ public:
         // The first parallel quanta after sequential ones wake sleeping workers: not the steady hand-off cost.
         if (++streak_ <= 2) return;
         double largest = 0, total = 0;
-        for (double b : busy_s_) {
+        for (const auto& [b] : busy_s_) {
             largest = std::max(largest, b);
             total += b;
         }
@@ -127,7 +135,7 @@ private:
     {
         job_vecus_ = &vecus;
         job_end_ = end;
-        pending_.store(static_cast<int>(threads_) - 1);
+        done_target_ += threads_ - 1;
         publish();
         run_share(0);
         wait_done();
@@ -141,23 +149,26 @@ private:
 
     void publish()
     {
-        generation_.fetch_add(1);
+        generation_.fetch_add(1, std::memory_order_acq_rel);
         if (sleepers_.load() > 0) {
             std::lock_guard<std::mutex> lk(m_);
             start_cv_.notify_all();
         }
     }
 
+    /// Thread k runs vECUs k, k + threads, ... (a vECU keeps its thread, its core and its caches).
     void run_share(unsigned k)
     {
         const auto t0 = std::chrono::steady_clock::now();
-        try {
-            const auto& v = *job_vecus_;
-            for (std::size_t i = k; i < v.size(); i += threads_) v[i]->run_until(job_end_);
-        } catch (...) {
-            errors_[k] = std::current_exception();
+        const auto& v = *job_vecus_;
+        for (std::size_t i = k; i < v.size(); i += threads_) {
+            try {
+                v[i]->run_until(job_end_);
+            } catch (...) {
+                errors_[i] = std::current_exception();
+            }
         }
-        busy_s_[k] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        busy_s_[k].v = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     }
 
     void worker(unsigned k)
@@ -176,7 +187,8 @@ private:
             seen = generation_.load(std::memory_order_acquire);
             if (stop_.load()) return;
             run_share(k);
-            if (pending_.fetch_sub(1) == 1 && caller_sleeping_.load()) {
+            completed_.fetch_add(1);
+            if (caller_sleeping_.load()) {
                 std::lock_guard<std::mutex> lk(m_);
                 done_cv_.notify_one();
             }
@@ -186,11 +198,11 @@ private:
     void wait_done()
     {
         spin_then_block(
-            spin_, [&] { return pending_.load(std::memory_order_acquire) == 0; },
+            spin_, [&] { return completed_.load(std::memory_order_acquire) >= done_target_; },
             [&] {
                 std::unique_lock<std::mutex> lk(m_);
                 caller_sleeping_.store(true);
-                done_cv_.wait(lk, [&] { return pending_.load() == 0; });
+                done_cv_.wait(lk, [&] { return completed_.load() >= done_target_; });
                 caller_sleeping_.store(false);
             });
     }
@@ -204,14 +216,23 @@ private:
     double gain_s_ = 0;        ///< smoothed time the current mode saves (parallel) or would save (sequential)
     double handoff_s_ = 30e-6; ///< smoothed hand-off cost of a parallel quantum (a blocking wake-up to start with)
     std::vector<std::thread> workers_;
-    std::vector<std::exception_ptr> errors_;
-    std::vector<double> busy_s_;    ///< each thread's time in run_until() during the last parallel quantum
+    std::vector<std::exception_ptr> errors_; ///< per vECU, so the first in vECU order is rethrown
+    /// A value on a cache line of its own: what one thread writes in a quantum must not share a line with what
+    /// another thread writes (false sharing costs a cross-core transfer each time).
+    template <class T>
+    struct alignas(64) padded {
+        T v{};
+    };
+    std::vector<padded<double>> busy_s_; ///< each thread's time in run_until() during the last parallel quantum
     std::vector<double> seq_share_; ///< the same, estimated from the vECUs' times in a sequential quantum
+    // What the caller publishes for a quantum, on one line the workers only read.
+    alignas(64) std::atomic<std::uint64_t> generation_{0};
     const std::vector<vecu*>* job_vecus_ = nullptr;
     sim_time job_end_{};
-    std::atomic<std::uint64_t> generation_{0};
-    std::atomic<int> pending_{0};
+    std::uint64_t done_target_ = 0; ///< what completed_ reaches when the workers are done with this quantum
     std::atomic<int> sleepers_{0};
+    // What the workers report, on a line of its own.
+    alignas(64) std::atomic<std::uint64_t> completed_{0}; ///< worker shares finished, ever
     std::atomic<bool> caller_sleeping_{false};
     std::atomic<bool> stop_{false};
     std::mutex m_;
@@ -231,7 +252,7 @@ std::unique_ptr<sync_strategy> make_sync_strategy(const std::string& name, unsig
         if (t == 0) t = std::max(1u, std::min(vecus, std::thread::hardware_concurrency()));
         t = std::max(1u, std::min(t, std::max(vecus, 1u))); // more threads than vECUs would only idle
         if (t == 1) return std::make_unique<single_thread>();
-        return std::make_unique<per_vecu_threads>(t, spin, name == "adaptive");
+        return std::make_unique<per_vecu_threads>(vecus, t, spin, name == "adaptive");
     }
     throw error("unknown sync strategy '" + name + "' (use per-vecu-threads, single-thread or adaptive)");
 }

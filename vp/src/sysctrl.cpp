@@ -39,7 +39,7 @@ sysctrl::sysctrl(sc_core::sc_module_name name, vecu_context& ctx, quantum_keeper
 std::vector<trace_record> sysctrl::take_trace()
 {
     std::vector<trace_record> out;
-    out.swap(trace_);
+    if (!trace_.empty()) out.swap(trace_);
     return out;
 }
 

@@ -90,7 +90,7 @@ void uart_pl011::update_irq() { irq.set((raw_ & imsc.value) != 0); }
 std::string uart_pl011::take_output()
 {
     std::string o;
-    o.swap(out_);
+    if (!out_.empty()) o.swap(out_); // no write to the vECU's lines when there is nothing (see vecu::end_quantum)
     return o;
 }
 

@@ -126,6 +126,15 @@ void vecu::on_exit(std::uint32_t code)
 
 void vecu::run_until(sim_time end)
 {
+    // The quantum starts where the last one ended. The vECU's own thread sets it, so the SystemC thread does not
+    // write into this vECU's cache lines between quanta (that cost ~1 µs a quantum on the worker's core).
+    ctx_.set_quantum_start(quantum_start_);
+    run_quantum(end);
+    quantum_start_ = end;
+}
+
+void vecu::run_quantum(sim_time end)
+{
     const quantum_keeper& qk = cpu_.keeper();
     const std::uint64_t end_cycle = qk.cycle_at(end);
     for (;;) {

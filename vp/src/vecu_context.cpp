@@ -25,7 +25,7 @@ void vecu_context::log(std::string_view severity, std::string_view who, std::str
 std::string vecu_context::take_log()
 {
     std::string out;
-    out.swap(pending_log_);
+    if (!pending_log_.empty()) out.swap(pending_log_);
     return out;
 }
 

@@ -84,15 +84,17 @@ public:
     void load_firmware();
 
     // --- SystemC thread, between quanta ---
-    /// The quantum starting at `start` is about to run.
-    void begin_quantum(sim_time start) { ctx_.set_quantum_start(start); }
+    /// The next quantum starts at `start` (needed only when it is not where the last run_until() ended, e.g.
+    /// before the first one of a platform whose kernel did not start at 0).
+    void begin_quantum(sim_time start) { quantum_start_ = start; }
     /// Writes what the quantum produced (UART output, log, trace) to its sinks.
     void end_quantum();
     /// Flushes everything still buffered (end of the run).
     void finish();
 
     // --- the vECU's own thread ---
-    /// Runs the vECU until its local time reaches `end` (or it stops).
+    /// Runs the vECU until its local time reaches `end` (or it stops); the quantum started where the previous
+    /// call ended (or at begin_quantum()'s time).
     void run_until(sim_time end);
 
     // --- state ---
@@ -128,6 +130,7 @@ public:
     const vecu_config& config() const { return config_; }
 
 private:
+    void run_quantum(sim_time end);
     void serve_debugger();
     bool interrupt_requested();
     void on_exit(std::uint32_t code);
@@ -149,6 +152,7 @@ private:
 
     vecu_state state_ = vecu_state::running;
     std::uint32_t exit_code_ = 0;
+    sim_time quantum_start_{};
     bool exit_requested_ = false;
     bool sleeping_ = false;
     bool debug_halted_ = false;
