@@ -10,5 +10,6 @@ adas_add_firmware_library(bsp
   SOURCES bsp/src/vectors.S bsp/src/board.c bsp/src/drivers.c bsp/src/syscalls.c
   INCLUDES ${BSP_DIR}/include)
 
+add_subdirectory(adas)
 add_subdirectory(tests)
 add_subdirectory(bench)

@@ -1,0 +1,17 @@
+# Host unit tests of the ADAS functions (ecu_apps/adas) and their model-in-the-loop FMU.
+foreach(t lka atc)
+  add_executable(test_${t} test_${t}.cpp)
+  target_link_libraries(test_${t} PRIVATE adas_apps GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(test_${t} DISCOVERY_TIMEOUT 30 PROPERTIES LABELS ecu_apps)
+endforeach()
+
+# The configurations end to end through adas-cosim (real traffic, vehicle and ADAS FMUs).
+if(TARGET adas-cosim AND TARGET vehicle_fmu AND TARGET traffic_fmu)
+  add_executable(test_configurations test_configurations.cpp)
+  target_link_libraries(test_configurations PRIVATE GTest::gtest GTest::gtest_main)
+  target_include_directories(test_configurations PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_compile_definitions(test_configurations PRIVATE ADAS_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    ADAS_TEST_FMU_DIR="${ADAS_FMU_DIR}" ADAS_TEST_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+  add_dependencies(test_configurations adas-cosim adas_fmu vehicle_fmu traffic_fmu scripted_driver_fmu)
+  gtest_discover_tests(test_configurations DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300 LABELS ecu_apps)
+endif()
