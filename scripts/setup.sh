@@ -17,6 +17,8 @@ packages=(
   sumo sumo-tools libeigen3-dev libode-dev
   # virtual platform and firmware
   libsystemc-dev libunicorn-dev gcc-arm-none-eabi libnewlib-arm-none-eabi gdb-multiarch qemu-system-arm
+  # CAN traces: log2asc/canplayer read the candump files of the CAN bus (tests)
+  can-utils
 )
 
 missing=()

@@ -17,6 +17,7 @@ endfunction()
 
 adas_vp_test(test_vp_quantum_keeper test_quantum_keeper.cpp)
 adas_vp_test(test_vp_peripherals test_peripherals.cpp)
+adas_vp_test(test_vp_can_bus test_can_bus.cpp)
 adas_vp_test(test_vp_elf_loader test_elf_loader.cpp)
 adas_vp_test(test_vp_arm_insn test_arm_insn.cpp)
 adas_vp_test(test_vp_cpu test_cpu.cpp)

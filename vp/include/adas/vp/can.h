@@ -11,6 +11,12 @@
 /// time for its sender (transmitted()). When that time already lies behind a receiver's local time (it was
 /// decided at the boundary), the receiver sees it at the boundary: latency is then rounded up to the quantum.
 /// Everything happens on one thread in a fixed order, so a run is bit-identical for any host thread count.
+///
+/// Details fixed here: a frame's end (delivery, TX-done, trace time) is the end of its intermission, when the bus
+/// is idle again; a frame starts only strictly before the boundary (one starting at the boundary could still meet
+/// a request of the next quantum stamped with the boundary); aborts of a quantum are applied before its replay,
+/// so an aborted request never starts in the quantum of its abort (take_tx_aborts is called before
+/// take_tx_requests); two requests with identical arbitration fields go in attach order, then request order.
 #include <array>
 #include <cstdint>
 #include <filesystem>
@@ -61,8 +67,15 @@ public:
 };
 
 /// Bits on the wire of `frame` from SOF to the end of the intermission, stuff bits included (computed from the
-/// actual bit pattern, CRC-15 included).
+/// actual bit pattern, CRC-15 included). Throws adas::error for a DLC above 8 or an identifier out of range.
 unsigned can_frame_bits(const can_frame& frame);
+
+/// The CRC-15 (polynomial 0x4599) of `frame`'s bits from SOF to the end of the data field.
+std::uint16_t can_frame_crc(const can_frame& frame);
+
+/// The arbitration field as an ordered key: a lower key wins arbitration (bit-wise, dominant 0 first: base
+/// identifier, RTR/SRR, IDE, extended identifier, RTR).
+std::uint64_t can_arbitration_key(const can_frame& frame);
 
 /// Counters of a bus.
 struct can_bus_stats {
@@ -75,7 +88,8 @@ struct can_bus_stats {
 /// One CAN bus.
 class can_bus {
 public:
-    /// `name` appears in the trace ("can0"); `bitrate` in bit/s.
+    /// `name` appears in the trace ("can0"); `bitrate` in bit/s (1..1e9). When it does not divide 1e9, a frame
+    /// lasts round(bits × 1e9 / bitrate) ns and bit_time() is rounded.
     explicit can_bus(std::string name, std::uint32_t bitrate = 500'000);
     ~can_bus();
     can_bus(const can_bus&) = delete;
@@ -96,9 +110,19 @@ public:
     const can_bus_stats& stats() const { return stats_; }
     /// Busy time over `elapsed` (0..1).
     double load(sim_duration elapsed) const;
+    /// How long `frame` occupies this bus (can_frame_bits() bit times).
+    sim_duration frame_duration(const can_frame& frame) const;
+    /// When the bus is next idle (end of the last committed frame).
+    sim_time idle_at() const { return idle_at_; }
 
 private:
-    struct pending;
+    struct pending {
+        can_tx_request request;
+        std::size_t node;      // index in nodes_
+        std::uint64_t key;     // can_arbitration_key
+    };
+    void commit(std::size_t winner, sim_time start);
+
     std::string name_;
     std::uint32_t bitrate_;
     sim_duration bit_time_;
