@@ -7,7 +7,7 @@ set_property(GLOBAL PROPERTY ADAS_FW_DEFAULT_LINKER_SCRIPT ${BSP_DIR}/link/vecu.
 set_property(GLOBAL PROPERTY ADAS_FW_INCLUDES_bsp ${BSP_DIR}/include)
 
 adas_add_firmware_library(bsp
-  SOURCES bsp/src/vectors.S bsp/src/board.c bsp/src/drivers.c bsp/src/syscalls.c
+  SOURCES bsp/src/vectors.S bsp/src/board.c bsp/src/drivers.c bsp/src/syscalls.c bsp/src/can.c
   INCLUDES ${BSP_DIR}/include)
 
 add_subdirectory(tests)

@@ -48,6 +48,7 @@ add_library(adas_vp STATIC
   src/arm_insn.cpp
   src/cpu.cpp
   src/can_bus.cpp
+  src/can_controller.cpp
   src/elf_loader.cpp
   src/event_queue.cpp
   src/gdb_server.cpp

@@ -11,3 +11,8 @@ adas_add_firmware(fault_prefetch SOURCES fault.c LIBRARIES bsp DEFINES FAULT_KIN
 adas_add_firmware(fault_rom SOURCES fault.c LIBRARIES bsp DEFINES FAULT_KIND=4)
 # -Og: variables stay visible to gdb.
 adas_add_firmware(gdb_target SOURCES gdb_target.c LIBRARIES bsp OPTIONS -Og)
+# CAN (tests/vp/test_can.cpp): ping-pong between two vECUs, arbitration between two vECUs.
+adas_add_firmware(can_ping SOURCES can_ping.c LIBRARIES bsp)
+adas_add_firmware(can_pong SOURCES can_pong.c LIBRARIES bsp)
+adas_add_firmware(can_arb_high SOURCES can_arb.c LIBRARIES bsp DEFINES MY_ID=0x120 BLOCKER=1)
+adas_add_firmware(can_arb_low SOURCES can_arb.c LIBRARIES bsp DEFINES MY_ID=0x110)

@@ -4,6 +4,7 @@
 
 #include <chrono>
 
+#include "adas/vp/can_controller.h"
 #include "adas/vp/memory_map.h"
 #include "adas/vp/router.h"
 #include "adas/vp/sysctrl.h"
@@ -53,6 +54,70 @@ TEST(MemoryMap, BspHeaderAgreesWithTheVp)
     EXPECT_EQ(IRQ_CAN0, mm::irq_can0);
     EXPECT_EQ(TIMCLK_HZ, mm::timclk_hz);
     EXPECT_EQ(SYSCTRL_ID_VALUE, sysctrl::id_value);
+}
+
+TEST(MemoryMap, BspCanRegistersAgreeWithTheVp)
+{
+    prepare_kernel();
+    vecu_context ctx("ecu0");
+    can_controller c("can0", ctx);
+    EXPECT_EQ(CAN_ID_VALUE, can_controller::magic);
+    EXPECT_EQ(CAN_ID, c.id.offset());
+    EXPECT_EQ(CAN_CTRL, c.ctrl.offset());
+    EXPECT_EQ(CAN_STATUS, c.status.offset());
+    EXPECT_EQ(CAN_INT_STATUS, c.int_status.offset());
+    EXPECT_EQ(CAN_INT_ENABLE, c.int_enable.offset());
+    EXPECT_EQ(CAN_INT_CLEAR, c.int_clear.offset());
+    EXPECT_EQ(CAN_INT_MASKED, c.int_masked.offset());
+    EXPECT_EQ(CAN_TX_COUNT, c.tx_count.offset());
+    EXPECT_EQ(CAN_RX_COUNT, c.rx_count.offset());
+    EXPECT_EQ(CAN_RX_DROPPED, c.rx_dropped.offset());
+    EXPECT_EQ(CAN_RX_FILTERED, c.rx_filtered.offset());
+    const can_controller::mailbox* mbs[] = {&c.mb0, &c.mb1, &c.mb2};
+    for (unsigned n = 0; n < CAN_MAILBOXES; ++n) {
+        EXPECT_EQ(CAN_MB(n) + CAN_MB_ID, mbs[n]->frame_id.offset());
+        EXPECT_EQ(CAN_MB(n) + CAN_MB_DLC, mbs[n]->dlc.offset());
+        EXPECT_EQ(CAN_MB(n) + CAN_MB_DATA_LO, mbs[n]->data_lo.offset());
+        EXPECT_EQ(CAN_MB(n) + CAN_MB_DATA_HI, mbs[n]->data_hi.offset());
+        EXPECT_EQ(CAN_MB(n) + CAN_MB_CMD, mbs[n]->cmd.offset());
+        EXPECT_EQ(CAN_MB(n) + CAN_MB_STATUS, mbs[n]->status.offset());
+        EXPECT_EQ(CAN_MB(n) + CAN_MB_TS_LO, mbs[n]->ts_lo.offset());
+        EXPECT_EQ(CAN_MB(n) + CAN_MB_TS_HI, mbs[n]->ts_hi.offset());
+    }
+    EXPECT_EQ(CAN_RX_ID, c.rx_id.offset());
+    EXPECT_EQ(CAN_RX_DLC, c.rx_dlc.offset());
+    EXPECT_EQ(CAN_RX_DATA_LO, c.rx_data_lo.offset());
+    EXPECT_EQ(CAN_RX_DATA_HI, c.rx_data_hi.offset());
+    EXPECT_EQ(CAN_RX_TS_LO, c.rx_ts_lo.offset());
+    EXPECT_EQ(CAN_RX_TS_HI, c.rx_ts_hi.offset());
+    EXPECT_EQ(CAN_RX_POP, c.rx_pop.offset());
+    const can_controller::filter* fs[] = {&c.flt0, &c.flt1, &c.flt2, &c.flt3};
+    for (unsigned n = 0; n < CAN_FILTERS; ++n) {
+        EXPECT_EQ(CAN_FILTER(n) + CAN_FILTER_ID, fs[n]->id.offset());
+        EXPECT_EQ(CAN_FILTER(n) + CAN_FILTER_MASK, fs[n]->mask.offset());
+        EXPECT_EQ(CAN_FILTER(n) + CAN_FILTER_CTRL, fs[n]->ctrl.offset());
+    }
+    EXPECT_EQ(CAN_MAILBOXES, can_controller::mailboxes);
+    EXPECT_EQ(CAN_RX_FIFO_DEPTH, can_controller::rx_fifo_depth);
+    EXPECT_EQ(CAN_FILTERS, can_controller::filters);
+    EXPECT_EQ(CAN_CTRL_ENABLE, can_controller::ctrl_enable);
+    EXPECT_EQ(CAN_CTRL_LOOPBACK, can_controller::ctrl_loopback);
+    EXPECT_EQ(CAN_STATUS_RX_PENDING, can_controller::status_rx_pending);
+    EXPECT_EQ(CAN_STATUS_RX_OVERFLOW, can_controller::status_rx_overflow);
+    EXPECT_EQ(CAN_STATUS_TX_BUSY, can_controller::status_tx_busy);
+    EXPECT_EQ(CAN_STATUS_RX_LEVEL(5u << can_controller::status_rx_level_shift), 5u);
+    EXPECT_EQ(CAN_INT_TX_DONE(0), can_controller::int_tx_done0);
+    EXPECT_EQ(CAN_INT_RX_PENDING, can_controller::int_rx_pending);
+    EXPECT_EQ(CAN_INT_RX_OVERFLOW, can_controller::int_rx_overflow);
+    EXPECT_EQ(CAN_INT_ERROR, can_controller::int_error);
+    EXPECT_EQ(CAN_ID_IDE, can_controller::id_ide);
+    EXPECT_EQ(CAN_ID_RTR, can_controller::id_rtr);
+    EXPECT_EQ(CAN_CMD_REQUEST, can_controller::cmd_request);
+    EXPECT_EQ(CAN_CMD_ABORT, can_controller::cmd_abort);
+    EXPECT_EQ(CAN_MB_PENDING, can_controller::mb_pending);
+    EXPECT_EQ(CAN_MB_DONE, can_controller::mb_done);
+    EXPECT_EQ(CAN_MB_ABORTED, can_controller::mb_aborted);
+    EXPECT_EQ(CAN_MB_ERROR, can_controller::mb_error);
 }
 
 TEST_F(PeripheralTest, UnimplementedOffsetsAndBitsAreLoggedOnce)

@@ -92,7 +92,7 @@ TEST(PlatformConfig, ErrorsNameFileLineAndPath)
     EXPECT_EQ(error_of("{\n  \"vecus\": [\n    {\"firmware\": \"a.elf\",\n     \"clock_hz\": 0}\n  ]\n}"),
               "/cfg/platform.json:4: vecus[0].clock_hz: 0 is out of range (1 … 1000000000)");
     EXPECT_EQ(error_of("{\n  \"vecus\": [{\"firmware\": \"a.elf\", \"clok_hz\": 5}]\n}").rfind(
-                  "/cfg/platform.json:2: vecus[0].clok_hz: unknown key (allowed here: clock_hz, firmware", 0),
+                  "/cfg/platform.json:2: vecus[0].clok_hz: unknown key (allowed here: can_bus, clock_hz, firmware", 0),
               0u);
     EXPECT_EQ(error_of("{\"quantum\": \"1 fortnight\", \"vecus\": [{\"firmware\": \"a.elf\"}]}").substr(0, 55),
               "/cfg/platform.json:1: quantum: invalid duration '1 fort");
@@ -128,4 +128,39 @@ TEST(PlatformConfig, SizesAndFiles)
     const auto single = single_vecu_platform("x.elf");
     ASSERT_EQ(single.vecus.size(), 1u);
     EXPECT_EQ(single.vecus[0].firmware, "x.elf");
+}
+
+TEST(PlatformConfig, CanBuses)
+{
+    // Default: one bus can0 at 500 kbit/s without a trace; vECUs on the first bus.
+    const auto d = parse_platform_config(R"({"vecus": [{"firmware": "a.elf"}]})", "/x/p.json");
+    ASSERT_EQ(d.can.size(), 1u);
+    EXPECT_EQ(d.can[0].name, "can0");
+    EXPECT_EQ(d.can[0].bitrate, 500'000u);
+    EXPECT_TRUE(d.can[0].trace.empty());
+    EXPECT_TRUE(d.vecus[0].can_bus_name.empty());
+
+    const auto c = parse_platform_config(R"({
+  "can": [{"name": "body", "bitrate": 125000, "trace": "logs/body.log"}, {"name": "chassis"}],
+  "vecus": [{"firmware": "a.elf"}, {"firmware": "b.elf", "can_bus": "chassis"}]
+})", "/x/p.json");
+    ASSERT_EQ(c.can.size(), 2u);
+    EXPECT_EQ(c.can[0].name, "body");
+    EXPECT_EQ(c.can[0].bitrate, 125'000u);
+    EXPECT_EQ(c.can[0].trace, "/x/logs/body.log");
+    EXPECT_EQ(c.can[1].bitrate, 500'000u);
+    EXPECT_EQ(c.vecus[1].can_bus_name, "chassis");
+    EXPECT_TRUE(parse_platform_config(R"({"can": [], "vecus": [{"firmware": "a"}]})", "/x/p.json").can.empty());
+
+    EXPECT_EQ(error_of("{\n  \"can\": [{\"name\": \"can0\"}],\n  \"vecus\": [{\"firmware\": \"a\",\n    \"can_bus\": \"can1\"}]\n}"),
+              "/cfg/platform.json:4: vecus[0].can_bus: no CAN bus named 'can1' (declared under \"can\": can0)");
+    EXPECT_EQ(error_of("{\"can\": [{\"bitrate\": 2000000}], \"vecus\": [{\"firmware\": \"a\"}]}"),
+              "/cfg/platform.json:1: can[0].bitrate: 2000000 is out of range (1 … 1000000)");
+    EXPECT_NE(error_of(R"({"can": [{"name": "a"}, {"name": "a"}], "vecus": [{"firmware": "a"}]})").find("can[1].name: CAN bus name 'a' is used twice"),
+              std::string::npos);
+    EXPECT_NE(error_of(R"({"can": {"name": "a"}, "vecus": [{"firmware": "a"}]})").find("can: expected an array of CAN buses"),
+              std::string::npos);
+    EXPECT_NE(error_of(R"({"can": [{"nme": "a"}], "vecus": [{"firmware": "a"}]})").find("can[0].nme: unknown key (allowed here: bitrate, name, trace)"),
+              std::string::npos);
+    EXPECT_NE(error_of(R"({"can": [{"name": "a b"}], "vecus": [{"firmware": "a"}]})").find("not a valid CAN bus name"), std::string::npos);
 }

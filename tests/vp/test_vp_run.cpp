@@ -1,6 +1,7 @@
 // vp-run end to end: exit codes, UART output, statistics, platform files with two vECUs, faults, usage.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 
@@ -21,7 +22,7 @@ TEST(VpRun, HelpDescribesTheOptions)
 {
     const auto r = adas::test::run_command(vp_run() + " --help");
     EXPECT_EQ(r.exit_code, 0);
-    for (const char* opt : {"--time", "--quantum", "--threads", "--gdb", "--strategy", "--stats-json"})
+    for (const char* opt : {"--time", "--quantum", "--threads", "--gdb", "--strategy", "--stats-json", "--can-trace"})
         EXPECT_NE(r.output.find(opt), std::string::npos) << opt << "\n" << r.output;
 }
 
@@ -98,4 +99,27 @@ TEST(VpRun, TimeLimitAndBadInput)
     EXPECT_NE(bad.output.find("missing.elf: cannot open the firmware file"), std::string::npos) << bad.output;
     EXPECT_NE(adas::test::run_command(vp_run() + " --quantum 1ms").exit_code, 0) << "no platform given";
     EXPECT_NE(adas::test::run_command(vp_run() + " --strategy fastest " + fw("exit42")).exit_code, 0);
+}
+
+TEST(VpRun, CanTraceAndBusStatistics)
+{
+    adas::vp::test::temp_dir dir;
+    std::ofstream(dir / "pp.json") << R"({"quantum": "100us", "vecus": [{"firmware": ")" << fw("can_ping") << R"("},
+    {"firmware": ")" << fw("can_pong") << R"("}]})";
+    const auto trace = dir / "can0.log";
+    const auto r = adas::test::run_command(vp_run() + " --can-trace " + trace.string() + " --stats-json " +
+                                           (dir / "s.json").string() + " " + (dir / "pp.json").string());
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_NE(r.output.find("CAN bus"), std::string::npos) << r.output;
+    std::stringstream t;
+    t << std::ifstream(trace).rdbuf();
+    const std::string text = t.str();
+    EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 10) << text;
+    std::ifstream f(dir / "s.json");
+    const auto j = nlohmann::json::parse(f);
+    ASSERT_EQ(j["can"].size(), 1u);
+    EXPECT_EQ(j["can"][0]["name"], "can0");
+    EXPECT_EQ(j["can"][0]["frames"].get<std::uint64_t>(), 10u);
+    EXPECT_GT(j["can"][0]["load"].get<double>(), 0.0);
+    EXPECT_LT(j["can"][0]["load"].get<double>(), 1.0);
 }

@@ -45,7 +45,7 @@ const char* state_name(adas::vp::vecu_state s)
 int main(int argc, char** argv)
 {
     CLI::App app{"vp-run — run ARM firmware on the SystemC/TLM virtual platform of Cortex-A15 vECUs"};
-    std::string input, time_text, quantum_text, strategy, stats_json;
+    std::string input, time_text, quantum_text, strategy, stats_json, can_trace;
     unsigned threads = 0;
     bool threads_set = false;
     int gdb_port = -1;
@@ -65,6 +65,8 @@ int main(int argc, char** argv)
         ->check(CLI::Range(1, 65535));
     app.add_flag("--gdb-nowait", gdb_nowait, "With --gdb: start running at once instead of waiting for gdb");
     app.add_option("--stats-json", stats_json, "Also write the statistics as JSON to this file");
+    app.add_option("--can-trace", can_trace, "Write the first CAN bus's frames to this file in candump log format "
+                                             "(overrides its \"trace\" in the platform file)");
     app.add_flag("-q,--quiet", quiet, "No statistics on stderr");
     CLI11_PARSE(app, argc, argv);
     if (::isatty(STDOUT_FILENO)) std::setvbuf(stdout, nullptr, _IOLBF, 0); // UART lines as they come
@@ -81,6 +83,10 @@ int main(int argc, char** argv)
         }
         if (threads_set) cfg.threads = threads;
         if (!strategy.empty()) cfg.strategy = strategy;
+        if (!can_trace.empty()) {
+            if (cfg.can.empty()) throw adas::error("--can-trace: the platform has no CAN bus (\"can\": [] in the platform file)");
+            cfg.can.front().trace = can_trace;
+        }
         if (gdb_port > 0)
             for (std::size_t i = 0; i < cfg.vecus.size(); ++i) {
                 cfg.vecus[i].gdb_port = gdb_port + static_cast<int>(i);
@@ -159,6 +165,22 @@ int main(int argc, char** argv)
         }
         if (!quiet)
             std::fprintf(stderr, "RTF = wall / simulated time (below 1: faster than real time); MIPS per host wall second\n");
+        js["can"] = nlohmann::json::array();
+        bool any_frames = false;
+        for (const auto* b : p.can_buses()) any_frames = any_frames || b->stats().frames > 0;
+        if (!quiet && any_frames)
+            std::fprintf(stderr, "%-10s %10s %10s %12s %14s %8s\n", "CAN bus", "bit/s", "frames", "bits", "arb. losses", "load");
+        for (const auto* b : p.can_buses()) {
+            const auto& s = b->stats();
+            const double load = b->load(p.time().time_since_epoch());
+            if (!quiet && any_frames)
+                std::fprintf(stderr, "%-10s %10u %10llu %12llu %14llu %7.2f%%\n", b->name().c_str(), b->bitrate(),
+                             static_cast<unsigned long long>(s.frames), static_cast<unsigned long long>(s.bits),
+                             static_cast<unsigned long long>(s.arbitration_losses), 100.0 * load);
+            js["can"].push_back({{"name", b->name()}, {"bitrate", b->bitrate()}, {"frames", s.frames}, {"bits", s.bits},
+                                 {"arbitration_losses", s.arbitration_losses}, {"busy_s", adas::to_seconds(s.busy)},
+                                 {"load", load}});
+        }
         if (!stats_json.empty()) {
             std::ofstream f(stats_json);
             if (!f) throw adas::error("cannot write " + stats_json);

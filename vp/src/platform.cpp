@@ -19,6 +19,19 @@ platform::platform(const platform_config& config) : config_(config)
         vecus_.push_back(std::make_unique<vecu>(vc.name.c_str(), vc));
         vecu_ptrs_.push_back(vecus_.back().get());
     }
+    for (const auto& bc : config_.can) {
+        for (const auto* b : bus_ptrs_)
+            if (b->name() == bc.name) throw error("platform: CAN bus name '" + bc.name + "' is used twice");
+        buses_.push_back(std::make_unique<can_bus>(bc.name, bc.bitrate));
+        bus_ptrs_.push_back(buses_.back().get());
+        if (!bc.trace.empty()) buses_.back()->trace_to(bc.trace);
+    }
+    for (auto* v : vecu_ptrs_) {
+        const std::string& bus = v->config().can_bus_name;
+        if (bus.empty() && bus_ptrs_.empty()) continue; // no CAN at all
+        if (bus.empty()) bus_ptrs_.front()->attach(v->can0());
+        else find_bus(bus).attach(v->can0());
+    }
     strategy_ = make_sync_strategy(config_.strategy, static_cast<unsigned>(vecus_.size()), config_.threads, config_.spin);
     // Elaboration: resolves the socket bindings and maps memory into the CPUs (cpu::end_of_elaboration).
     sc_core::sc_start(sc_core::SC_ZERO_TIME);
@@ -48,6 +61,16 @@ vecu& platform::find(const std::string& name) const
     throw error("platform has no vECU named '" + name + "'");
 }
 
+can_bus& platform::find_bus(const std::string& name) const
+{
+    for (auto* b : bus_ptrs_)
+        if (b->name() == name) return *b;
+    std::string names;
+    for (const auto* b : bus_ptrs_) names += (names.empty() ? "" : ", ") + b->name();
+    throw error("platform has no CAN bus named '" + name + "' (it has: " + (names.empty() ? "none" : names) +
+                "; declare it under \"can\" in the platform file)");
+}
+
 void platform::run_until(sim_time t)
 {
     const auto wall0 = std::chrono::steady_clock::now();
@@ -58,10 +81,11 @@ void platform::run_until(sim_time t)
         if (end > t) end = t;
         for (auto* v : vecu_ptrs_) v->begin_quantum(now_);
         strategy_->run_quantum(vecu_ptrs_, end);
-        // The kernel follows; SystemC models (later: the CAN bus) run at the boundary, on this thread.
+        // The kernel follows; the CAN buses run at the boundary, on this thread, before the tool couplings.
         sc_core::sc_start(to_sc_time(end - now_));
         now_ = end;
         ++quanta_;
+        for (auto* b : bus_ptrs_) b->exchange(now_);
         for (auto* v : vecu_ptrs_) v->end_quantum();
         for (auto& h : hooks_) h(now_);
     }
@@ -80,6 +104,7 @@ void platform::finish()
     if (finished_output_) return;
     finished_output_ = true;
     for (auto* v : vecu_ptrs_) v->finish();
+    for (auto* b : bus_ptrs_) b->flush();
 }
 
 } // namespace adas::vp

@@ -179,7 +179,7 @@ vecu_config parse_vecu(const reader& r, const json& j, const std::string& ptr, u
     if (!j.is_object()) r.fail(ptr, "expected an object describing a vECU");
     r.only_keys(j, ptr,
                 {"name", "firmware", "clock_hz", "ram_size", "rom", "timclk_hz", "uart", "trace_file", "gdb_port", "gdb_wait",
-                 "on_fault", "vfp_at_reset"});
+                 "on_fault", "vfp_at_reset", "can_bus"});
     vecu_config v;
     v.name = j.contains("name") ? r.string(j["name"], ptr + "/name") : "ecu" + std::to_string(index);
     if (v.name.empty() || !std::all_of(v.name.begin(), v.name.end(), [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; }))
@@ -233,7 +233,26 @@ vecu_config parse_vecu(const reader& r, const json& j, const std::string& ptr, u
         else r.fail(ptr + "/on_fault", "'" + f + "' is not a fault policy (use \"stop\" or \"guest\")");
     }
     if (j.contains("vfp_at_reset")) v.cpu.vfp_at_reset = r.boolean(j["vfp_at_reset"], ptr + "/vfp_at_reset");
+    if (j.contains("can_bus")) v.can_bus_name = r.string(j["can_bus"], ptr + "/can_bus");
     return v;
+}
+
+bool valid_name(const std::string& s)
+{
+    return !s.empty() && std::all_of(s.begin(), s.end(), [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; });
+}
+
+can_bus_config parse_can_bus(const reader& r, const json& j, const std::string& ptr, unsigned index)
+{
+    if (!j.is_object()) r.fail(ptr, "expected an object describing a CAN bus ({\"name\": \"can0\", \"bitrate\": 500000})");
+    r.only_keys(j, ptr, {"name", "bitrate", "trace"});
+    can_bus_config b;
+    b.name = j.contains("name") ? r.string(j["name"], ptr + "/name") : "can" + std::to_string(index);
+    if (!valid_name(b.name)) r.fail(ptr + "/name", "'" + b.name + "' is not a valid CAN bus name (letters, digits, underscore)");
+    if (j.contains("bitrate"))
+        b.bitrate = static_cast<std::uint32_t>(r.unsigned_value(j["bitrate"], ptr + "/bitrate", 1, 1'000'000));
+    if (j.contains("trace")) b.trace = r.path(j["trace"], ptr + "/trace");
+    return b;
 }
 
 } // namespace
@@ -277,7 +296,7 @@ platform_config parse_platform_config(const std::string& text, const std::filesy
     }
     const reader r(text, source);
     if (!j.is_object()) r.fail("", "expected a JSON object with \"vecus\"");
-    r.only_keys(j, "", {"quantum", "strategy", "threads", "spin_us", "stop_time", "vecus", "description"});
+    r.only_keys(j, "", {"quantum", "strategy", "threads", "spin_us", "stop_time", "vecus", "description", "can"});
     platform_config c;
     c.source = source;
     if (j.contains("quantum")) {
@@ -295,6 +314,17 @@ platform_config parse_platform_config(const std::string& text, const std::filesy
     if (j.contains("stop_time")) c.stop_time = r.duration(j["stop_time"], "/stop_time");
     if (!j.contains("vecus") || !j["vecus"].is_array() || j["vecus"].empty())
         r.fail(j.contains("vecus") ? "/vecus" : "", "expected \"vecus\": a non-empty array of vECU descriptions");
+    if (j.contains("can")) {
+        if (!j["can"].is_array()) r.fail("/can", "expected an array of CAN buses ([{\"name\": \"can0\", \"bitrate\": 500000}])");
+        c.can.clear();
+        std::set<std::string> buses;
+        for (std::size_t i = 0; i < j["can"].size(); ++i) {
+            const std::string ptr = "/can/" + std::to_string(i);
+            auto b = parse_can_bus(r, j["can"][i], ptr, static_cast<unsigned>(i));
+            if (!buses.insert(b.name).second) r.fail(ptr + "/name", "CAN bus name '" + b.name + "' is used twice");
+            c.can.push_back(std::move(b));
+        }
+    }
     std::set<std::string> names;
     std::set<int> ports;
     for (std::size_t i = 0; i < j["vecus"].size(); ++i) {
@@ -302,6 +332,13 @@ platform_config parse_platform_config(const std::string& text, const std::filesy
         auto v = parse_vecu(r, j["vecus"][i], ptr, static_cast<unsigned>(i));
         if (!names.insert(v.name).second) r.fail(ptr + "/name", "vECU name '" + v.name + "' is used twice");
         if (v.gdb_port && !ports.insert(v.gdb_port).second) r.fail(ptr + "/gdb_port", "port " + std::to_string(v.gdb_port) + " is used twice");
+        if (!v.can_bus_name.empty() &&
+            std::none_of(c.can.begin(), c.can.end(), [&](const can_bus_config& b) { return b.name == v.can_bus_name; })) {
+            std::string list;
+            for (const auto& b : c.can) list += (list.empty() ? "" : ", ") + b.name;
+            r.fail(ptr + "/can_bus", "no CAN bus named '" + v.can_bus_name + "' (declared under \"can\": " +
+                                         (list.empty() ? "none" : list) + ")");
+        }
         c.vecus.push_back(std::move(v));
     }
     return c;

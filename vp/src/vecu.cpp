@@ -36,7 +36,7 @@ vecu::vecu(sc_core::sc_module_name name, const vecu_config& config)
       uart0_("uart0", ctx_),
       sysctrl_("sysctrl", ctx_, quantum_keeper(config.cpu.clock_hz), static_cast<std::uint32_t>(config.ram_size),
                [this](std::uint32_t code) { on_exit(code); }),
-      cpu_("cpu", ctx_, config.cpu)
+      can0_("can0", ctx_), cpu_("cpu", ctx_, config.cpu)
 {
     if (config.ram_size > mm::sysctrl_base)
         throw error(ctx_.name() + ": RAM of " + mib(config.ram_size) + " would overlap the peripherals at " + hex(mm::sysctrl_base));
@@ -50,11 +50,13 @@ vecu::vecu(sc_core::sc_module_name name, const vecu_config& config)
     bus_.map(mm::timer01_base, mm::peripheral_size, timer01_.in, "timer01");
     bus_.map(mm::timer23_base, mm::peripheral_size, timer23_.in, "timer23");
     bus_.map(mm::uart0_base, mm::peripheral_size, uart0_.in, "uart0");
+    bus_.map(mm::can0_base, mm::peripheral_size, can0_.in, "can0");
     cpu_.connect(bus_);
 
     timer01_.irq.bind(vic_.source[mm::irq_timer01]);
     timer23_.irq.bind(vic_.source[mm::irq_timer23]);
     uart0_.irq.bind(vic_.source[mm::irq_uart0]);
+    can0_.irq.bind(vic_.source[mm::irq_can0]);
     vic_.irq.bind(cpu_.irq_in);
     vic_.fiq.bind(cpu_.fiq_in);
     // A timer programmed during a budget may expire before the budget's end: shorten it.
@@ -111,6 +113,7 @@ void vecu::load(const elf_image& image)
     timer01_.reset();
     timer23_.reset();
     uart0_.reset();
+    can0_.reset();
     cpu_.reset(image.entry);
     state_ = vecu_state::running;
     exit_requested_ = false;

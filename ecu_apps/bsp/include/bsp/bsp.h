@@ -6,6 +6,7 @@
 
 #include <stdint.h>
 
+#include "bsp/can.h"
 #include "bsp/cpu.h"
 #include "bsp/memory_map.h"
 #include "bsp/sysctrl.h"

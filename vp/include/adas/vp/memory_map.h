@@ -9,7 +9,7 @@ inline constexpr std::uint64_t ram_base = 0x0000'0000;         ///< RAM starts a
 inline constexpr std::uint64_t default_ram_size = 16u << 20;   ///< 16 MiB unless the platform file says otherwise
 
 inline constexpr std::uint64_t sysctrl_base = 0x1000'0000;  ///< our system controller (Versatile's system-register slot)
-inline constexpr std::uint64_t can0_base = 0x1001'0000;     ///< reserved for the CAN controller (later issue)
+inline constexpr std::uint64_t can0_base = 0x1001'0000;     ///< our CAN controller (docs/vp-can.md)
 inline constexpr std::uint64_t vic_base = 0x1014'0000;      ///< PL190 vectored interrupt controller
 inline constexpr std::uint64_t timer01_base = 0x101E'2000;  ///< SP804 dual timer 0/1
 inline constexpr std::uint64_t timer23_base = 0x101E'3000;  ///< SP804 dual timer 2/3
@@ -20,7 +20,7 @@ inline constexpr std::uint64_t peripheral_size = 0x1000;    ///< every periphera
 inline constexpr unsigned irq_timer01 = 4;
 inline constexpr unsigned irq_timer23 = 5;
 inline constexpr unsigned irq_uart0 = 12;
-inline constexpr unsigned irq_can0 = 24;  ///< reserved (Versatile PB's Ethernet line, unused here)
+inline constexpr unsigned irq_can0 = 24;  ///< the CAN controller (Versatile PB's Ethernet line, unused here)
 
 /// SP804 reference clock (TIMCLK) on the Versatile PB.
 inline constexpr std::uint64_t timclk_hz = 1'000'000;

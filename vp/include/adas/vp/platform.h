@@ -1,8 +1,8 @@
 #pragma once
 /// A virtual platform of N vECUs driven by the SystemC thread in quanta (docs/vp.md). Each quantum: every vECU
 /// runs (on the threads its sync strategy gives it) until its local time reaches the boundary; then the
-/// SystemC kernel advances to it; then, on the SystemC thread and in vECU order, outputs are flushed and the
-/// boundary hooks run (where a tool coupling exchanges signals). run_until() stops exactly at the requested
+/// SystemC kernel advances to it; then, on the SystemC thread, the CAN buses exchange their frames (can.h), outputs
+/// are flushed in vECU order and the boundary hooks run (where a tool coupling exchanges signals). run_until() stops exactly at the requested
 /// time, so an FMU/FIP tool can step the platform.
 #include <atomic>
 #include <functional>
@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "adas/core/time.h"
+#include "adas/vp/can.h"
 #include "adas/vp/platform_config.h"
 #include "adas/vp/sync_strategy.h"
 #include "adas/vp/vecu.h"
@@ -61,6 +62,10 @@ public:
     const std::vector<vecu*>& vecus() const { return vecu_ptrs_; }
     /// The vECU named `name`; throws if there is none.
     vecu& find(const std::string& name) const;
+    /// The CAN buses in platform-file order (attach a tool's node before the run).
+    const std::vector<can_bus*>& can_buses() const { return bus_ptrs_; }
+    /// The CAN bus named `name`; throws if there is none.
+    can_bus& find_bus(const std::string& name) const;
     /// Flushes outputs still buffered (also done by the destructor).
     void finish();
 
@@ -68,6 +73,8 @@ private:
     platform_config config_;
     std::vector<std::unique_ptr<vecu>> vecus_;
     std::vector<vecu*> vecu_ptrs_;
+    std::vector<std::unique_ptr<can_bus>> buses_;
+    std::vector<can_bus*> bus_ptrs_;
     std::unique_ptr<sync_strategy> strategy_;
     std::vector<boundary_hook> hooks_;
     sim_time now_{};

@@ -13,6 +13,13 @@
 
 namespace adas::vp {
 
+/// One CAN bus of the platform.
+struct can_bus_config {
+    std::string name = "can0";         ///< in the trace and in a vECU's "can_bus"
+    std::uint32_t bitrate = 500'000;   ///< bit/s
+    std::filesystem::path trace;       ///< candump log file (empty: none)
+};
+
 /// A whole platform.
 struct platform_config {
     std::filesystem::path source;                 ///< the platform file (empty when built in code)
@@ -22,6 +29,7 @@ struct platform_config {
     std::chrono::microseconds spin{50};           ///< how long the quantum barrier spins before blocking
     std::optional<sim_duration> stop_time;        ///< default run length for vp-run (--time overrides)
     std::vector<vecu_config> vecus;
+    std::vector<can_bus_config> can{can_bus_config{}}; ///< the CAN buses (default: can0 at 500 kbit/s)
 };
 
 /// Reads and validates a platform file.

@@ -1,6 +1,6 @@
 #pragma once
-/// One virtual ECU: CPU, bus, RAM (and optional ROM), PL190 VIC, two SP804 dual timers, PL011 UART0 and the
-/// system controller at their Versatile PB addresses (docs/vp-memory-map.md), and the loop that runs it
+/// One virtual ECU: CPU, bus, RAM (and optional ROM), PL190 VIC, two SP804 dual timers, PL011 UART0, the
+/// system controller and the CAN controller at their Versatile PB addresses (docs/vp-memory-map.md), and the loop that runs it
 /// through a quantum on whatever host thread the sync strategy gives it. Everything inside is thread-confined;
 /// begin_quantum()/end_quantum() are the SystemC thread's side of the boundary.
 #include <atomic>
@@ -16,6 +16,7 @@
 #include <systemc>
 
 #include "adas/core/time.h"
+#include "adas/vp/can_controller.h"
 #include "adas/vp/cpu.h"
 #include "adas/vp/elf_loader.h"
 #include "adas/vp/memory.h"
@@ -55,6 +56,7 @@ struct vecu_config {
     std::filesystem::path trace_file;     ///< trace-port records as CSV (empty: none)
     int gdb_port = 0;                     ///< 0: no GDB server
     bool gdb_wait = true;                 ///< with a GDB server: halt at reset until gdb attaches and continues
+    std::string can_bus_name;             ///< the CAN bus its controller is on (empty: the platform's first)
 };
 
 /// A vECU's life.
@@ -122,6 +124,7 @@ public:
     vecu_context& context() { return ctx_; }
     uart_pl011& uart0() { return uart0_; }
     sysctrl& system_controller() { return sysctrl_; }
+    can_controller& can0() { return can0_; }
     vic_pl190& vic() { return vic_; }
     memory& ram() { return ram_; }
     /// The parameters it was built with.
@@ -143,6 +146,7 @@ private:
     timer_sp804 timer23_;
     uart_pl011 uart0_;
     sysctrl sysctrl_;
+    can_controller can0_;
     cpu cpu_;
     std::unique_ptr<gdb_server> gdb_;
     std::optional<elf_image> image_;
