@@ -18,3 +18,5 @@ build/bin/bench_vehicle --out bench/results/vehicle.json
 build/bin/bench_fip --out bench/results/fip.json
 # Virtual platform (docs/vp.md, "Measured"): MIPS per quantum for 1 and 2 vECUs, 2-thread speedup, idle regime, qemu-system-arm reference; about two minutes.
 build/bin/bench_vp --out bench/results/vp.json
+# CAN bus (docs/vp-can.md, "Benchmark"): a saturated bus alone and two vECUs ping-ponging; under a minute.
+build/bin/bench_can --out bench/results/can.json

@@ -8,3 +8,6 @@ adas_add_firmware(bench_mixed_short SOURCES bench_mixed.c LIBRARIES bsp DEFINES 
 adas_add_firmware(bench_mixed_long SOURCES bench_mixed.c LIBRARIES bsp DEFINES ITERATIONS=2000000u)
 adas_add_firmware(bench_idle SOURCES bench_idle.c LIBRARIES bsp)
 adas_add_firmware(bench_mmio SOURCES bench_mmio.c LIBRARIES bsp)
+# CAN ping-pong of tests/vp for bench_can: 1000 rounds, no per-round output.
+adas_add_firmware(bench_can_ping SOURCES ../tests/can_ping.c LIBRARIES bsp DEFINES ROUNDS=1000 QUIET=1)
+adas_add_firmware(bench_can_pong SOURCES ../tests/can_pong.c LIBRARIES bsp DEFINES ROUNDS=1000 QUIET=1)

@@ -5,7 +5,9 @@
 
 #include "bsp/bsp.h"
 
-#define ROUNDS 5
+#ifndef ROUNDS
+#define ROUNDS 5 /* bench/vp/bench_can builds it with more and QUIET */
+#endif
 static volatile int got;
 static struct can_msg reply;
 static volatile uint64_t seen_ns;
@@ -40,10 +42,14 @@ int main(void)
             return 2;
         }
         while (!got) wfi();
+#ifdef QUIET
+        (void)sent;
+#else
         printf("round %u sent %llu reply_end %llu seen %llu data", r, (unsigned long long)sent,
                (unsigned long long)reply.time_ns, (unsigned long long)seen_ns);
         for (unsigned i = 0; i < reply.dlc; ++i) printf(" %02x", reply.data[i]);
         printf("\n");
+#endif
     }
     printf("tx %u rx %u\n", (unsigned)can_tx_count(), (unsigned)can_rx_count());
     return 0;

@@ -5,7 +5,9 @@
 
 #include "bsp/bsp.h"
 
-#define ROUNDS 5
+#ifndef ROUNDS
+#define ROUNDS 5 /* bench/vp/bench_can builds it with more and QUIET */
+#endif
 static volatile unsigned answered, done;
 static uint64_t req_end[ROUNDS], req_seen[ROUNDS];
 
@@ -39,8 +41,10 @@ int main(void)
     can_enable_irq(CAN_INT_RX_PENDING | CAN_INT_TX_DONE(0) | CAN_INT_TX_DONE(1) | CAN_INT_TX_DONE(2));
     irq_enable();
     while (done < ROUNDS) wfi();
+#ifndef QUIET
     for (unsigned r = 0; r < ROUNDS; ++r)
         printf("request %u end %llu seen %llu\n", r, (unsigned long long)req_end[r], (unsigned long long)req_seen[r]);
+#endif
     printf("tx %u rx %u filtered %u\n", (unsigned)can_tx_count(), (unsigned)can_rx_count(),
            (unsigned)REG32(CAN0_BASE + CAN_RX_FILTERED));
     return 0;

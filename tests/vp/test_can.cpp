@@ -327,6 +327,25 @@ TEST_F(CanControllerTest, DisabledControllerRefusesAndLoopbackReceivesOwnFrames)
     EXPECT_EQ(rd(CAN_RX_TS_LO), rd(CAN_MB(0) + CAN_MB_TS_LO));
 }
 
+TEST_F(CanControllerTest, AStoppedVecuIgnoresFrames)
+{
+    wr(CAN_CTRL, CAN_CTRL_ENABLE);
+    peer.send(frame(0x1), at(0us));
+    bus.exchange(at(100us)); // delivered at 106 us, not yet visible
+    can->stop_receiving();   // the vECU exited: its events will not run any more
+    peer.send(frame(0x2), at(200us));
+    bus.exchange(at(1ms));
+    EXPECT_FALSE(ctx.events().next());
+    ctx.events().run_due(at(1ms));
+    EXPECT_EQ(rd(CAN_RX_COUNT), 0u);
+    can->reset(); // a new firmware: receives again
+    wr(CAN_CTRL, CAN_CTRL_ENABLE, at(1ms));
+    peer.send(frame(0x3), at(1ms));
+    bus.exchange(at(2ms));
+    ctx.events().run_due(at(2ms));
+    EXPECT_EQ(rd(CAN_RX_COUNT), 1u);
+}
+
 // --- firmware on two vECUs --------------------------------------------------------------------------------------
 
 namespace {

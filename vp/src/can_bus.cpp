@@ -164,9 +164,10 @@ void can_bus::trace_to(const std::filesystem::path& file)
                     " (does its directory exist and is it writable?)");
 }
 
-sim_duration can_bus::frame_duration(const can_frame& frame) const
+sim_duration can_bus::frame_duration(const can_frame& frame) const { return duration_of(can_frame_bits(frame)); }
+
+sim_duration can_bus::duration_of(std::int64_t bits) const
 {
-    const std::int64_t bits = can_frame_bits(frame);
     if (1'000'000'000ll % bitrate_ == 0) return bits * bit_time_;
     return sim_duration{(bits * 1'000'000'000ll + bitrate_ / 2) / bitrate_};
 }
@@ -209,7 +210,7 @@ void can_bus::commit(std::size_t winner, sim_time start)
     const pending p = pending_[winner];
     pending_.erase(pending_.begin() + static_cast<std::ptrdiff_t>(winner));
     const auto bits = can_frame_bits(p.request.frame);
-    const auto length = frame_duration(p.request.frame);
+    const auto length = duration_of(bits);
     const sim_time end = start + length;
     idle_at_ = end;
     ++stats_.frames;

@@ -213,8 +213,16 @@ void can_controller::tx_done(mb_model& m, unsigned index, sim_time at)
     update_irq();
 }
 
+void can_controller::stop_receiving()
+{
+    receiving_ = false;
+    arriving_.clear();
+    rx_event_->cancel();
+}
+
 void can_controller::receive(const can_frame& frame, sim_time at)
 {
+    if (!receiving_) return;
     arriving_.push_back({frame, at});
     if (!rx_event_->pending() || at < rx_event_->time()) rx_event_->schedule(at);
 }
@@ -271,6 +279,7 @@ void can_controller::reset()
     arriving_.clear();
     fifo_.clear();
     sticky_ = 0;
+    receiving_ = true;
     rx_event_->cancel();
     update_irq();
 }

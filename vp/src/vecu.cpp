@@ -239,6 +239,7 @@ void vecu::write_console(const std::string& text)
 
 void vecu::end_quantum()
 {
+    if (state_ != vecu_state::running) can0_.stop_receiving(); // nobody will run its events any more
     const std::string out = uart0_.take_output();
     if (!out.empty()) {
         if (uart_history_.size() < uart_history_limit) uart_history_ += out;

@@ -122,6 +122,7 @@ private:
         std::uint64_t key;     // can_arbitration_key
     };
     void commit(std::size_t winner, sim_time start);
+    sim_duration duration_of(std::int64_t bits) const;
 
     std::string name_;
     std::uint32_t bitrate_;

@@ -109,6 +109,10 @@ public:
     void transmitted(std::uint32_t tag, sim_time at) override;
     void receive(const can_frame& frame, sim_time at) override;
 
+    /// The vECU stopped (exited, faulted, killed): frames from now on are ignored instead of queued for an event
+    /// queue that no longer runs. SystemC thread.
+    void stop_receiving();
+
     /// The ID-register word of a frame (IDE bit 31, RTR bit 30, identifier).
     static std::uint32_t id_word(const can_frame& f);
 
@@ -141,6 +145,7 @@ private:
     std::deque<rx_entry> arriving_;  ///< delivered by the bus, not yet visible (time order)
     std::deque<rx_entry> fifo_;
     std::uint32_t sticky_ = 0;       ///< TX_DONEn, RX_OVERFLOW, ERROR
+    bool receiving_ = true;
     std::unique_ptr<timed_event> rx_event_;
 };
 
