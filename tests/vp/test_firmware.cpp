@@ -86,6 +86,17 @@ TEST(Firmware, NestedInterruptsByVicPriority)
     EXPECT_EQ(order, (std::vector<std::uint32_t>{0x10, 0x30, 0x40, 0x20, 0x31, 0x41, 0x11, 0x21}));
 }
 
+TEST(Firmware, InterruptUnmaskedByExceptionReturnIsTakenAtOnce)
+{
+    // 21 becomes deliverable at the end of 20's handler (IRQs masked there) and must preempt the low handler
+    // right after the return into it, before "low out" (5).
+    const auto r = run_one("irq_unmask", 1ms);
+    ASSERT_EQ(r.state, vecu_state::exited) << r.fault;
+    std::vector<std::uint32_t> order;
+    for (const auto& t : r.trace) order.push_back(t.value);
+    EXPECT_EQ(order, (std::vector<std::uint32_t>{1, 2, 3, 4, 5}));
+}
+
 TEST(Firmware, WfiIdleSkipsTimeInsteadOfSpinning)
 {
     const auto r = run_one("wfi_idle");

@@ -220,7 +220,11 @@ std::uint32_t cpu::count_block(std::uint64_t addr, std::uint32_t size, bool& thu
 
 void cpu::on_block(std::uint64_t addr, std::uint32_t size)
 {
-    if (cycles_ >= budget_end_ || stop_requested_ || (poll_unmask_ && interrupt_unmasked())) [[unlikely]] {
+    const bool unmasked = poll_unmask_ && interrupt_unmasked();
+    if (cycles_ >= budget_end_ || stop_requested_ || unmasked) [[unlikely]] {
+        // A pending interrupt just unmasked (cpsie, exception return) ends the budget, not only this
+        // uc_emu_start: the caller takes it before the next instruction.
+        if (unmasked) stop_requested_ = true;
         stopped_at_boundary_ = true;
         uc_emu_stop(uc_);
         return;
