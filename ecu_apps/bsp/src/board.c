@@ -82,6 +82,8 @@ __attribute__((weak)) void bsp_svc_handler(uint32_t number, uint32_t* frame)
 
 __attribute__((weak)) void bsp_fiq_handler(void) {}
 
+__attribute__((weak)) void bsp_irq_exit(void) {}
+
 /* __libc_init_array calls these (crti/crtn are not linked: our startup replaces them). */
 void _init(void) {}
 void _fini(void) {}

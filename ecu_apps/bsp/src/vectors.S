@@ -107,6 +107,7 @@ _irq_entry:
     cpsid i
     ldr r0, =(VIC_BASE + 0x30)
     str r0, [r0]                /* end of interrupt: the VIC returns to the previous priority */
+    bl bsp_irq_exit             /* IRQs masked; an OS may switch tasks here (weak, default: nothing) */
     vpop {d16-d31}
     vpop {d0-d7}
     pop {r1, r2}

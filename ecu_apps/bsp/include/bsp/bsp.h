@@ -26,6 +26,10 @@ void bsp_exception(unsigned kind, uint32_t pc, uint32_t address, uint32_t status
 void bsp_svc_handler(uint32_t number, uint32_t* frame);
 /* Called for FIQs (no nesting; must not use VFP). Weak; the default does nothing. */
 void bsp_fiq_handler(void);
+/* Called by the IRQ entry after every handler's end of interrupt, IRQs masked, still on the interrupted code's
+ * stack (its registers saved there). An OS switches tasks here on the outermost interrupt's exit. Weak; the
+ * default does nothing. */
+void bsp_irq_exit(void);
 /* Board initialisation run by the startup code before main (UART, VIC). Weak. */
 void bsp_init(void);
 
