@@ -12,3 +12,4 @@ adas_add_firmware_library(bsp
 
 add_subdirectory(tests)
 add_subdirectory(bench)
+add_subdirectory(osek)

@@ -1,0 +1,21 @@
+# OSEK tests: the OIL parser/generator on the host, the kernel as firmware on the VP, the acceptance example.
+add_executable(test_oil test_oil.cpp)
+target_link_libraries(test_oil PRIVATE adas_oil GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json)
+target_include_directories(test_oil PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_compile_definitions(test_oil PRIVATE ADAS_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ADAS_TEST_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+add_dependencies(test_oil oil-gen)
+gtest_discover_tests(test_oil DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 60 LABELS osek)
+
+if(TARGET adas_vp)
+  foreach(t test_osek_firmware test_osek_periodic3)
+    add_executable(${t} ${t}.cpp)
+    target_link_libraries(${t} PRIVATE adas_vp adas_unicorn GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json)
+    target_include_directories(${t} PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/tests/vp)
+    target_compile_definitions(${t} PRIVATE ADAS_FIRMWARE_DIR="${ADAS_FIRMWARE_DIR}"
+      ADAS_TEST_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}" ADAS_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    get_property(fw GLOBAL PROPERTY ADAS_FIRMWARE)
+    add_dependencies(${t} ${fw})
+    gtest_discover_tests(${t} DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120 LABELS "osek;vp")
+  endforeach()
+  add_dependencies(test_osek_periodic3 vp-run)
+endif()

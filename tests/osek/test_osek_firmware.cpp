@@ -1,0 +1,176 @@
+// The OSEK kernel as firmware on the VP: one test firmware per feature (ecu_apps/osek/tests/<name>), each checks
+// itself and ends with ShutdownOS (exit code 0 = passed); the tests here also check UART lines and the trace.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "support/process.h"
+#include "vp_test_support.h"
+
+using namespace adas;
+using namespace adas::vp;
+using namespace std::chrono_literals;
+namespace vt = adas::vp::test;
+
+namespace {
+vt::vecu_result run_os(const std::string& test, sim_duration quantum = 100us)
+{
+    return vt::run_platform(vt::config_of({"osek_" + test}, quantum)).at(0);
+}
+
+void expect_passed(const vt::vecu_result& r, const std::string& name)
+{
+    EXPECT_EQ(r.state, vecu_state::exited) << r.fault;
+    EXPECT_EQ(r.exit_code, 0u) << r.uart;
+    EXPECT_NE(r.uart.find(name + ": passed"), std::string::npos) << r.uart;
+    EXPECT_EQ(r.uart.find("WRONG"), std::string::npos) << r.uart;
+}
+
+constexpr std::uint32_t kind_of(std::uint32_t v) { return v >> 24; }
+constexpr std::uint32_t id_of(std::uint32_t v) { return v & 0xFFFFFFu; }
+constexpr std::uint32_t activate = 5, run = 1, isr_enter = 3, isr_exit = 4;
+
+nlohmann::json names_of(const std::string& test)
+{
+    std::ifstream in(std::filesystem::path(ADAS_FIRMWARE_DIR) / "osek" / ("osek_" + test) / "os_cfg-names.json");
+    return nlohmann::json::parse(in);
+}
+} // namespace
+
+TEST(OsekFirmware, HigherPriorityPreemptsAtOnceAndActivationsQueue)
+{
+    const auto r = run_os("preempt");
+    expect_passed(r, "preempt");
+    EXPECT_NE(r.uart.find("log L1 M1 H M2 L2 L3 X1 X2 X3"), std::string::npos) << r.uart;
+}
+
+TEST(OsekFirmware, NonPreemptiveTaskRunsUntilScheduleAndChainTaskFollows)
+{
+    const auto r = run_os("nonpreempt");
+    expect_passed(r, "nonpreempt");
+    EXPECT_NE(r.uart.find("log N1 N2 H M N3 N4 A B1 B2 B3"), std::string::npos) << r.uart;
+}
+
+TEST(OsekFirmware, EventsReleaseWaitingTasks)
+{
+    const auto r = run_os("events");
+    expect_passed(r, "events");
+    EXPECT_NE(r.uart.find("log W1 S1 W2 S2 W3 S3 W4"), std::string::npos) << r.uart;
+}
+
+TEST(OsekFirmware, PriorityCeilingPreventsPriorityInversion)
+{
+    const auto r = run_os("resource");
+    expect_passed(r, "resource");
+    // Mid (between Low and High) never runs while Low holds High's resource: High comes first after the release.
+    EXPECT_NE(r.uart.find("log L1 L2 H M L3 L4 H L5 H L6 M"), std::string::npos) << r.uart;
+}
+
+TEST(OsekFirmware, AlarmsExpireAtTheirPeriodsInSimulatedTime)
+{
+    const auto r = run_os("alarms");
+    expect_passed(r, "alarms");
+    // From the trace: TickAlarm activates Tick every 1 ms of simulated time, exactly (the SP804 reloads
+    // periodically and the activation is traced inside the counter's ISR at a fixed point).
+    const auto names = names_of("alarms");
+    std::uint32_t tick = 99;
+    for (const auto& t : names["tasks"])
+        if (t["name"] == "Tick") tick = t["id"];
+    std::vector<sim_time> at;
+    for (const auto& t : r.trace)
+        if (kind_of(t.value) == activate && id_of(t.value) == tick) at.push_back(t.time);
+    ASSERT_GE(at.size(), 20u);
+    for (std::size_t i = 1; i < at.size(); ++i) {
+        EXPECT_GE(at[i] - at[i - 1], sim_duration(1ms - 2us)) << i;
+        EXPECT_LE(at[i] - at[i - 1], sim_duration(1ms + 2us)) << i;
+    }
+    // The first expiry: ALARMTIME = 1 tick after StartOS started the timer.
+    EXPECT_GE(at[0], sim_time{1ms});
+    EXPECT_LT(at[0], sim_time{1ms + 200us});
+}
+
+TEST(OsekFirmware, Isr2NestByPriorityAndTasksRunAfterTheOutermostIsr)
+{
+    const auto r = run_os("isr_nesting");
+    expect_passed(r, "isr_nesting");
+    EXPECT_NE(r.uart.find("log Lin Hin Hout M Lout T | C1 S S M R A C1 D M"), std::string::npos) << r.uart;
+    // The trace shows the nesting: enter TimerLow, enter SoftHigh, leave it, enter/leave SoftMid, leave TimerLow.
+    const auto names = names_of("isr_nesting");
+    std::map<std::string, std::uint32_t> id;
+    for (const auto& i : names["isrs"]) id[i["name"]] = i["id"];
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> isr_events;
+    for (const auto& t : r.trace)
+        if (kind_of(t.value) == isr_enter || kind_of(t.value) == isr_exit) isr_events.emplace_back(kind_of(t.value), id_of(t.value));
+    ASSERT_GE(isr_events.size(), 6u);
+    const std::vector<std::pair<std::uint32_t, std::uint32_t>> first{{isr_enter, id["TimerLow"]}, {isr_enter, id["SoftHigh"]},
+                                                                     {isr_exit, id["SoftHigh"]},  {isr_enter, id["SoftMid"]},
+                                                                     {isr_exit, id["SoftMid"]},   {isr_exit, id["TimerLow"]}};
+    EXPECT_EQ(std::vector(isr_events.begin(), isr_events.begin() + 6), first);
+    // The PRIORITY order gives the VIC slots (0 = highest).
+    std::map<std::string, int> slot;
+    for (const auto& i : names["isrs"]) slot[i["name"]] = i["vic_slot"];
+    EXPECT_LT(slot["SoftHigh"], slot["Fast"]);
+    EXPECT_LT(slot["Fast"], slot["SoftMid"]);
+    EXPECT_LT(slot["SoftMid"], slot["TimerLow"]);
+}
+
+TEST(OsekFirmware, ErrorHookSeesTheStatusServiceAndParameters)
+{
+    const auto r = run_os("errors");
+    expect_passed(r, "errors");
+    for (const char* line : {"E_OS_ID ActivateTask id=1 param=42 ok", "E_OS_LIMIT ActivateTask id=1 param=0 ok",
+                             "E_OS_ACCESS GetResource id=7 param=2 ok", "E_OS_NOFUNC ReleaseResource id=8 param=1 ok",
+                             "E_OS_RESOURCE Schedule id=4", "E_OS_ACCESS WaitEvent id=12", "E_OS_STATE SetEvent id=9 param=2 ok",
+                             "E_OS_NOFUNC CancelAlarm id=17 param=0 ok", "E_OS_VALUE SetRelAlarm id=15 param=0 ok",
+                             "E_OS_STATE SetRelAlarm id=15 param=10 ok", "E_OS_RESOURCE TerminateTask id=2",
+                             "E_OS_RESOURCE ChainTask id=3", "errors: 23 hook calls"})
+        EXPECT_NE(r.uart.find(line), std::string::npos) << line << "\n" << r.uart;
+}
+
+TEST(OsekFirmware, ShutdownOsRunsItsHookAndExitsWithTheError)
+{
+    const auto r = run_os("shutdown");
+    EXPECT_EQ(r.state, vecu_state::exited) << r.fault;
+    EXPECT_EQ(r.exit_code, 0x42u) << r.uart;
+    EXPECT_NE(r.uart.find("shutdown hook 66, log startup pre:I I1 post pre:S S post pre:I I2"), std::string::npos) << r.uart;
+    EXPECT_NE(r.uart.find("shutdown: passed"), std::string::npos) << r.uart;
+}
+
+TEST(OsekFirmware, TaskTraceGivesTheKnownExecutionTimes)
+{
+    vt::temp_dir dir;
+    auto c = vt::config_of({"osek_trace_known"}, 1ms);
+    c.vecus[0].trace_file = dir / "trace.csv";
+    const auto r = vt::run_platform(c).at(0);
+    expect_passed(r, "trace_known");
+    const auto names = std::filesystem::path(ADAS_FIRMWARE_DIR) / "osek" / "osek_trace_known" / "os_cfg-names.json";
+    const auto res = adas::test::run_command("/usr/bin/python3 " + std::string(ADAS_TEST_SOURCE_DIR) + "/scripts/task_trace.py " +
+                                             (dir / "trace.csv").string() + " --names " + names.string() + " --json " +
+                                             (dir / "report.json").string());
+    ASSERT_EQ(res.exit_code, 0) << res.output;
+    std::ifstream in(dir / "report.json");
+    const auto rep = nlohmann::json::parse(in);
+    std::map<std::string, nlohmann::json> task;
+    for (const auto& t : rep["tasks"]) task[t["name"]] = t;
+    // Long: 75 000 iterations of a 2-instruction loop at 10 ns each = 1.5 ms; Short: 10 000 → 200 µs. Allowed on
+    // top: the task's own kernel calls and the BSP's interrupt entry/exit for the ticks inside a job (the ISR
+    // bodies themselves are not counted), well under 5 µs (500 instructions).
+    const auto& lng = task.at("Long");
+    const auto& sht = task.at("Short");
+    EXPECT_EQ(lng["jobs"], 10);
+    EXPECT_EQ(lng["preemptions"], 10) << "Short preempts every job of Long once";
+    EXPECT_EQ(sht["jobs"], 49);
+    for (const char* k : {"min", "max"}) {
+        EXPECT_GE(lng["exec_ns"][k].get<double>(), 1.5e6) << k;
+        EXPECT_LE(lng["exec_ns"][k].get<double>(), 1.5e6 + 5e3) << k;
+        EXPECT_GE(sht["exec_ns"][k].get<double>(), 200e3) << k;
+        EXPECT_LE(sht["exec_ns"][k].get<double>(), 200e3 + 5e3) << k;
+        // Long's response: its own work plus one job of Short (and overheads).
+        EXPECT_GE(lng["response_ns"][k].get<double>(), 1.7e6) << k;
+        EXPECT_LE(lng["response_ns"][k].get<double>(), 1.7e6 + 15e3) << k;
+    }
+    EXPECT_NEAR(lng["period_ns"]["mean"].get<double>(), 10e6, 1e3);
+    EXPECT_NEAR(sht["period_ns"]["mean"].get<double>(), 2e6, 1e3);
+}
