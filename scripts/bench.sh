@@ -18,3 +18,5 @@ build/bin/bench_vehicle --out bench/results/vehicle.json
 build/bin/bench_fip --out bench/results/fip.json
 # Virtual platform (docs/vp.md, "Measured"): MIPS per quantum for 1 and 2 vECUs, 2-thread speedup, idle regime, qemu-system-arm reference; about two minutes.
 build/bin/bench_vp --out bench/results/vp.json
+# OSEK kernel (docs/osek.md, "Measured"): kernel latencies from the periodic3 trace, wall time per simulated second; seconds.
+build/bin/bench_osek --out bench/results/osek.json
