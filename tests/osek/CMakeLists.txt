@@ -6,6 +6,12 @@ target_compile_definitions(test_oil PRIVATE ADAS_TEST_SOURCE_DIR="${PROJECT_SOUR
 add_dependencies(test_oil oil-gen)
 gtest_discover_tests(test_oil DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 60 LABELS osek)
 
+add_executable(test_task_trace test_task_trace.cpp)
+target_link_libraries(test_task_trace PRIVATE GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json)
+target_include_directories(test_task_trace PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_compile_definitions(test_task_trace PRIVATE ADAS_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ADAS_TEST_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+gtest_discover_tests(test_task_trace DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 60 LABELS osek)
+
 if(TARGET adas_vp)
   foreach(t test_osek_firmware test_osek_periodic3)
     add_executable(${t} ${t}.cpp)

@@ -84,6 +84,8 @@ static StatusType fail(OSServiceIdType service, StatusType status, uint32_t p0, 
 OSServiceIdType OSErrorGetServiceId(void) { return err_service; }
 uint32_t osek_error_param(unsigned index) { return index < 3 ? err_params[index] : 0; }
 
+/* Extended status: the checks the spec makes optional. Checks that protect the kernel's own data (a service
+ * that needs a running task called from an ISR or the idle loop) are made in both modes. */
 #define EXT (CFG.extended)
 
 /* ---- dispatcher --------------------------------------------------------------------------------------------- */
@@ -258,7 +260,7 @@ StatusType GetTaskState(TaskType id, TaskStateRefType state)
 StatusType GetResource(ResourceType id)
 {
     if (id >= CFG.nresources) return fail(OSServiceId_GetResource, E_OS_ID, id, 0, 0);
-    if (EXT && (isr_nest || running == INVALID_TASK)) return fail(OSServiceId_GetResource, E_OS_CALLEVEL, id, 0, 0);
+    if (isr_nest || running == INVALID_TASK) return fail(OSServiceId_GetResource, E_OS_CALLEVEL, id, 0, 0);
     const uint32_t s = irq_save();
     struct osek_resource_dyn* r = &CFG.resource_dyn[id];
     struct osek_task_dyn* d = &T(running);
@@ -278,7 +280,7 @@ StatusType GetResource(ResourceType id)
 StatusType ReleaseResource(ResourceType id)
 {
     if (id >= CFG.nresources) return fail(OSServiceId_ReleaseResource, E_OS_ID, id, 0, 0);
-    if (EXT && (isr_nest || running == INVALID_TASK)) return fail(OSServiceId_ReleaseResource, E_OS_CALLEVEL, id, 0, 0);
+    if (isr_nest || running == INVALID_TASK) return fail(OSServiceId_ReleaseResource, E_OS_CALLEVEL, id, 0, 0);
     const uint32_t s = irq_save();
     struct osek_resource_dyn* r = &CFG.resource_dyn[id];
     struct osek_task_dyn* d = &T(running);
@@ -322,7 +324,7 @@ StatusType SetEvent(TaskType id, EventMaskType mask)
 
 StatusType ClearEvent(EventMaskType mask)
 {
-    if (EXT && (isr_nest || running == INVALID_TASK)) return fail(OSServiceId_ClearEvent, E_OS_CALLEVEL, mask, 0, 0);
+    if (isr_nest || running == INVALID_TASK) return fail(OSServiceId_ClearEvent, E_OS_CALLEVEL, mask, 0, 0);
     if (EXT && !TC(running).extended) return fail(OSServiceId_ClearEvent, E_OS_ACCESS, mask, 0, 0);
     const uint32_t s = irq_save();
     T(running).events_set &= ~mask;
@@ -341,7 +343,7 @@ StatusType GetEvent(TaskType id, EventMaskRefType events)
 
 StatusType WaitEvent(EventMaskType mask)
 {
-    if (EXT && (isr_nest || in_hook || running == INVALID_TASK)) return fail(OSServiceId_WaitEvent, E_OS_CALLEVEL, mask, 0, 0);
+    if (isr_nest || in_hook || running == INVALID_TASK) return fail(OSServiceId_WaitEvent, E_OS_CALLEVEL, mask, 0, 0);
     if (EXT && !TC(running).extended) return fail(OSServiceId_WaitEvent, E_OS_ACCESS, mask, 0, 0);
     if (EXT && T(running).last_res >= 0) return fail(OSServiceId_WaitEvent, E_OS_RESOURCE, mask, 0, 0);
     const uint32_t s = irq_save();
