@@ -174,3 +174,20 @@ TEST(OsekFirmware, TaskTraceGivesTheKnownExecutionTimes)
     EXPECT_NEAR(lng["period_ns"]["mean"].get<double>(), 10e6, 1e3);
     EXPECT_NEAR(sht["period_ns"]["mean"].get<double>(), 2e6, 1e3);
 }
+
+TEST(OsekFirmware, ScheduleAndTraceDoNotDependOnTheQuantum)
+{
+    // Interrupt times, preemptions and the whole trace are the same whatever the synchronisation quantum.
+    for (const char* fw : {"isr_nesting", "alarms"}) {
+        const auto a = run_os(fw, 13us);
+        const auto b = run_os(fw, 2ms);
+        expect_passed(a, fw);
+        EXPECT_EQ(a.uart, b.uart) << fw;
+        EXPECT_EQ(a.instructions, b.instructions) << fw;
+        ASSERT_EQ(a.trace.size(), b.trace.size()) << fw;
+        for (std::size_t i = 0; i < a.trace.size(); ++i) {
+            EXPECT_EQ(a.trace[i].time, b.trace[i].time) << fw << " " << i;
+            EXPECT_EQ(a.trace[i].value, b.trace[i].value) << fw << " " << i;
+        }
+    }
+}
