@@ -13,3 +13,4 @@ adas_add_firmware_library(bsp
 add_subdirectory(adas)
 add_subdirectory(tests)
 add_subdirectory(bench)
+add_subdirectory(osek)

@@ -20,3 +20,5 @@ build/bin/bench_fip --out bench/results/fip.json
 build/bin/bench_vp --out bench/results/vp.json
 # CAN bus (docs/vp-can.md, "Benchmark"): a saturated bus alone and two vECUs ping-ponging; under a minute.
 build/bin/bench_can --out bench/results/can.json
+# OSEK kernel (docs/osek.md, "Measured"): kernel latencies from the periodic3 trace, wall time per simulated second; seconds.
+build/bin/bench_osek --out bench/results/osek.json
