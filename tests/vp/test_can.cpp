@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <utility>
@@ -482,6 +483,22 @@ TEST(CanFirmware, LowerIdentifierWinsArbitrationBetweenTwoVecus)
     ASSERT_GT(low, 0u) << p.vecus()[1]->uart_history();
     // 0x120 starts right when 0x110 ends.
     EXPECT_EQ(high - low, static_cast<std::uint64_t>(p.find_bus("can0").frame_duration(frame(0x120, {0xAB, 0xCD})).count()));
+}
+
+TEST(CanFirmware, FiltersAndFifoOverflowThroughTheBsp)
+{
+    // ecu0 sends 0x080..0x0A7; ecu1 accepts the 20 even identifiers, keeps 16 in its FIFO and loses 4.
+    const auto r = test::run_platform(test::config_of({"can_burst_tx", "can_burst_rx"}, 100us), at(1s));
+    ASSERT_EQ(r[0].state, vecu_state::exited) << r[0].fault;
+    ASSERT_EQ(r[1].state, vecu_state::exited) << r[1].fault;
+    EXPECT_EQ(r[0].uart, "sent 40\n");
+    std::string fifo = "fifo";
+    for (unsigned i = 0; i < 32; i += 2) {
+        char b[16];
+        std::snprintf(b, sizeof b, " %03x:%u", 0x080 + i, i);
+        fifo += b;
+    }
+    EXPECT_EQ(r[1].uart, "rx 16 filtered 20 dropped 4 overflow 1 level 16\n" + fifo + "\nafter clear overflow 0\n");
 }
 
 TEST(CanFirmware, TraceAndUartAreIdenticalForOneAndTwoThreads)
