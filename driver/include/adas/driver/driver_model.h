@@ -1,0 +1,129 @@
+#pragma once
+/// The driver model (docs/driver.md "Model"): IDM car following under a target speed taken from the speed limit,
+/// stops at red lights, pure-pursuit lane keeping with human imperfection (reaction delay, slow drift, seeded
+/// noise), rpm-based gear shifts, and scripted manoeuvres. Deterministic: the same parameters, seed and inputs
+/// give bit-identical outputs.
+#include <cstdint>
+#include <deque>
+#include <vector>
+
+#include "adas/core/time.h"
+#include "adas/driver/drive_log.h"
+#include "adas/driver/manoeuvre.h"
+#include "adas/driver/prng.h"
+
+namespace adas::driver {
+
+/// Parameters of the model, SI units; defaults are those of the FMU (docs/driver.md has the table).
+struct driver_params {
+    // longitudinal: the intelligent driver model (Treiber et al.)
+    double speed_factor = 1.0;      ///< target speed = speed_factor × speed limit
+    double default_speed = 13.9;    ///< [m/s] target when no speed limit is known (speed_limit ≤ 0)
+    double time_headway = 1.5;      ///< [s] T
+    double min_gap = 2.0;           ///< [m] s0, also kept to a stop line
+    double max_accel = 1.5;         ///< [m/s²] a
+    double comfort_decel = 2.0;     ///< [m/s²] b
+    double accel_exponent = 4.0;    ///< δ
+    double stop_margin = 1.0;       ///< [m] stop this far before a red light's stop line (added to min_gap)
+    double throttle_accel = 3.0;    ///< [m/s²] acceleration that full throttle is taken to give (feed-forward)
+    double brake_decel = 8.0;       ///< [m/s²] deceleration of full brake (feed-forward)
+    double speed_kp = 0.3;          ///< pedal per m/s of error to the internally integrated reference speed
+    // lateral: pure pursuit to the lane centre at the camera's preview point
+    double wheelbase = 2.65;        ///< [m]
+    double preview = 10.0;          ///< [m] the lane camera's preview distance
+    double steer_gain = 0.5;        ///< gain on the lateral offset of the lane centre
+    double heading_gain = 0.5;      ///< gain on the heading error (preview · tan(veh_road_angle))
+    double max_steer = 0.5;         ///< [rad] road-wheel angle limit
+    double lane_width = 3.2;        ///< [m] assumed when only one line is seen and the vehicle gives none
+    // imperfection
+    double reaction_delay = 0.3;    ///< [s] the driver acts on what was seen this long ago
+    double drift_amplitude = 0.15;  ///< [m] slow sinusoidal wander of the lateral aim
+    double drift_period = 20.0;     ///< [s]
+    double noise_std = 0.05;        ///< [m] standard deviation of the random part of the lateral aim
+    double noise_time = 1.0;        ///< [s] its correlation time (first-order filtered white noise)
+    std::uint64_t seed = 42;        ///< of the noise
+    // gears
+    bool auto_shift = true;         ///< command gears by engine speed
+    double shift_up_rpm = 3500;
+    double shift_down_rpm = 1500;
+    double min_gear_time = 1.0;     ///< [s] between gear commands
+    int max_gear = 6;
+    int lka_mode = 1;               ///< initial LKA mode: 0 off, 1 keep centre, 2 avoid departure
+};
+
+/// What the driver perceives at a step (the FMU inputs; -1 marks "none" as in the signal contract).
+struct driver_inputs {
+    double speed = 0.0;
+    double speed_limit = 0.0;       ///< ≤ 0 unknown
+    double leader_gap = -1.0;       ///< < 0 none
+    double leader_speed = 0.0;
+    int tls_state = 0;              ///< 0 none, 1 green, 2 yellow, 3 red
+    double tls_dist = -1.0;         ///< < 0 none
+    double lane_d_left = -1.0;      ///< < 0 line not seen
+    double lane_d_right = -1.0;
+    double lane_width = -1.0;       ///< < 0 unknown
+    double veh_road_angle = 0.0;
+    bool road_angle_valid = false;
+    int lane_index = -1;            ///< lanes to the right road edge; < 0 unknown
+    double engine_rpm = 0.0;
+    int gear = 0;
+    bool clutch_released = true;
+};
+
+/// The model's internals at the last step, for plots and tests.
+struct driver_diagnostics {
+    double target_speed = 0.0;      ///< [m/s] v0 in use
+    double accel_cmd = 0.0;         ///< [m/s²] IDM acceleration (minimum over leader and light)
+    double lateral_error = 0.0;     ///< [m] vehicle left of the lane centre (true, not perceived); 0 unseen
+    double distance = 0.0;          ///< [m] travelled
+    bool stopping_for_light = false;
+};
+
+/// The intelligent driver model's acceleration for speed v, desired speed v0 (> 0), and a leader at gap s (< 0:
+/// none) with speed v_leader. Free road: a (1 − (v/v0)^δ); with a leader the interaction term −a (s*/s)².
+double idm_acceleration(const driver_params& p, double v, double v0, double gap, double v_leader);
+
+/// The driver model. step() advances by h and returns the outputs at the end of the step.
+class driver_model {
+public:
+    explicit driver_model(driver_params params, std::vector<manoeuvre> manoeuvres = {});
+    /// The outputs before the first step (pedals released, wheel straight, no gear command, lka_mode default).
+    drive_sample initial_outputs(sim_time start) const;
+    /// Advances from t over h with the inputs seen at t; returns the outputs at t + h.
+    drive_sample step(sim_time t, sim_duration h, const driver_inputs& in);
+    const driver_diagnostics& diagnostics() const { return diag_; }
+    const driver_params& params() const { return p_; }
+
+private:
+    struct percept {
+        bool seen = false;
+        double centre = 0.0;   ///< lane centre relative to the measuring point, left positive
+        double angle = 0.0;    ///< lane direction relative to the heading
+        int lane_index = -1;
+    };
+    void apply_manoeuvres(sim_time t_end);
+    double longitudinal(const driver_inputs& in);
+    double lateral(sim_time t, sim_duration h, const driver_inputs& in);
+    int gears(sim_time t, const driver_inputs& in, double throttle);
+
+    driver_params p_;
+    std::vector<manoeuvre> manoeuvres_;
+    std::vector<bool> fired_;
+    prng rng_;
+    driver_diagnostics diag_;
+    std::deque<percept> delay_line_;
+    double noise_ = 0.0;
+    double steer_ = 0.0;
+    double last_lane_width_ = -1.0;
+    double v_ref_ = 0.0;
+    bool started_ = false;
+    int lka_mode_, lane_select_ = 0, gear_cmd_ = 0;
+    bool have_gear_cmd_ = false;
+    sim_time next_shift_{};
+    bool speed_override_ = false, stop_ = false;
+    double override_speed_ = 0.0;
+    double pulse_value_ = 0.0;
+    sim_time pulse_end_{};
+};
+
+} // namespace adas::driver
