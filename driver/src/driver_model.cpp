@@ -192,7 +192,7 @@ drive_sample driver_model::step(sim_time t, sim_duration h, const driver_inputs&
         s.throttle = clamp(a_total / p_.throttle_accel, 0.0, 1.0);
     else if (a_total < -0.3)
         s.brake = clamp(-a_total / p_.brake_decel, 0.0, 1.0);
-    if (v < 0.3 && a <= 0.05) { // hold the car at rest
+    if (v < 0.3 && a < 0.2) { // hold the car at rest: no creeping up to a leader or stop line already close
         s.throttle = 0.0;
         s.brake = 0.4;
         v_ref_ = 0.0;
