@@ -20,7 +20,8 @@ add_library(adas_master STATIC
   src/algorithm.cpp
   src/csv_recorder.cpp
   src/run_summary.cpp
-  src/realtime_pacer.cpp)
+  src/realtime_pacer.cpp
+  src/drive_component.cpp)
 target_link_libraries(adas_master PUBLIC adas_fmi adas_ssp Threads::Threads PRIVATE nlohmann_json::nlohmann_json)
 
 add_executable(adas-cosim cli/main.cpp)

@@ -12,6 +12,7 @@
 #include "adas/core/error.h"
 #include "adas/fmi/fmu_package.h"
 #include "adas/master/csv_recorder.h"
+#include "adas/master/drive_component.h"
 #include "adas/master/execution.h"
 #include "adas/master/realtime_pacer.h"
 #include "adas/master/run.h"
@@ -40,6 +41,8 @@ struct run_args {
     bool fmu_log = false;
     bool quiet = false;
     unsigned decimation = 1;
+    std::string replay;       ///< drive log to replay (driver component in replay mode)
+    std::string record_drive; ///< drive log to record (driver component in record mode)
 };
 
 int run_command(const run_args& a)
@@ -50,7 +53,12 @@ int run_command(const run_args& a)
     opt.threads = a.threads;
     if (!a.step.empty()) opt.base_step = adas::parse_duration(a.step);
     opt.stop_time = a.stop;
-    opt.parameters = a.params;
+    // --replay / --record-drive first, so that an explicit --param still wins.
+    if (!a.replay.empty() && !a.record_drive.empty())
+        throw adas::error("--replay and --record-drive exclude each other: a drive is either replayed or recorded");
+    if (!a.replay.empty()) opt.parameters = adas::master::drive_parameters(system, a.replay, false);
+    if (!a.record_drive.empty()) opt.parameters = adas::master::drive_parameters(system, a.record_drive, true);
+    opt.parameters.insert(opt.parameters.end(), a.params.begin(), a.params.end());
     opt.record = a.record;
     opt.fmu_logging = a.fmu_log;
 
@@ -142,6 +150,9 @@ int main(int argc, char** argv)
     run->add_flag("--realtime", ra.realtime, "Pace the run to wall-clock time and count overruns");
     run->add_option("--speed", ra.speed, "With --realtime: simulated seconds per wall second")->check(CLI::PositiveNumber);
     run->add_option("--decimate", ra.decimation, "Write every Nth base step to the CSV")->check(CLI::PositiveNumber);
+    run->add_option("--replay", ra.replay, "Replay a drive log: the driver component (mode + drive_log parameters) "
+                    "reproduces the recorded outputs step by step")->check(CLI::ExistingFile);
+    run->add_option("--record-drive", ra.record_drive, "Record the driver component's outputs at every step into a drive log");
     run->add_flag("--fmu-log", ra.fmu_log, "Turn on the FMUs' debug logging (loggingOn)");
     run->add_flag("-q,--quiet", ra.quiet, "No progress bar or final line");
 

@@ -1,5 +1,6 @@
 # driver/ suites (docs/driver.md "Tests"): the model on a point-mass/bicycle plant, the PRNG, manoeuvre files and
-# drive logs without any FMU.
+# drive logs without any FMU; then driver.fmu through adas-cosim: record a city drive with real SUMO and replay it
+# bit for bit, and the replay errors.
 if(NOT TARGET adas_driver)
   return()
 endif()
@@ -17,3 +18,13 @@ adas_driver_test(test_driver_model test_driver_model.cpp)
 adas_driver_test(test_driver_prng test_prng.cpp)
 adas_driver_test(test_manoeuvres test_manoeuvres.cpp)
 adas_driver_test(test_drive_log test_drive_log.cpp)
+
+# End to end through the master: needs the driver FMU, and for the city drive traffic.fmu, vehicle.fmu and the nets.
+if(TARGET driver_fmu AND TARGET adas-cosim)
+  adas_driver_test(test_driver_fmu test_driver_fmu.cpp)
+  add_dependencies(test_driver_fmu driver_fmu adas-cosim clock_fmu gain_fmu integrator_fmu) # + examples/chain.ssd
+  if(TARGET traffic_fmu AND TARGET vehicle_fmu AND TARGET sumo_nets)
+    target_compile_definitions(test_driver_fmu PRIVATE ADAS_DRIVER_TEST_CITY=1)
+    add_dependencies(test_driver_fmu traffic_fmu vehicle_fmu sumo_nets)
+  endif()
+endif()

@@ -1,0 +1,311 @@
+// driver.fmu through the real adas-cosim binary: the acceptance drive (record 20 s of the city with SUMO traffic,
+// replay it, whole results.csv byte for byte), replay as a scenario swap (another vehicle behind the same recorded
+// driver), and every replay error: another step, a log that ends early, corrupt and truncated rows, another format
+// version, another start time, no or two driver components, missing parameters, a bad manoeuvre file.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "adas/driver/driver_model.h"
+#include "support/process.h"
+#include "support/temp_dir.h"
+
+namespace {
+
+using adas::test::cosim;
+using adas::test::run_command;
+using adas::test_support::temp_dir;
+
+std::string fmu(const std::string& name) { return std::string(ADAS_TEST_FMU_DIR) + "/" + name + ".fmu"; }
+
+std::string slurp(const std::filesystem::path& p)
+{
+    std::ifstream in(p, std::ios::binary);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+void spit(const std::filesystem::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
+
+/// A system of driver components alone (their inputs keep their start values), base step 10 ms.
+std::filesystem::path driver_only(const temp_dir& dir, double start = 0.0, int drivers = 1)
+{
+    std::string s = R"(<?xml version="1.0" encoding="UTF-8"?>
+<ssd:SystemStructureDescription version="1.0" name="driver_only"
+  xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription"
+  xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon"
+  xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues"
+  xmlns:adas="http://adas-cosim.org/SSP/1">
+  <ssd:System name="driver_only">
+    <ssd:Elements>
+)";
+    for (int k = 0; k < drivers; ++k)
+        s += "      <ssd:Component name=\"driver" + std::string(k ? std::to_string(k) : "") + "\" source=\"" + fmu("driver") + "\"/>\n";
+    s += "    </ssd:Elements>\n  </ssd:System>\n  <ssd:DefaultExperiment startTime=\"" + std::to_string(start) +
+         "\" stopTime=\"" + std::to_string(start + 1.0) + "\">\n    <ssd:Annotations><ssc:Annotation type=\"org.adas-cosim.master\">"
+         "<adas:Master baseStep=\"10ms\"/></ssc:Annotation></ssd:Annotations>\n  </ssd:DefaultExperiment>\n"
+         "</ssd:SystemStructureDescription>\n";
+    const auto path = dir / (drivers == 1 ? "driver_only.ssd" : "drivers.ssd");
+    spit(path, s);
+    return path;
+}
+
+/// adas-cosim run SSD ARGS --out DIR/OUT -q
+adas::test::command_result run(const std::filesystem::path& ssd, const temp_dir& dir, const std::string& out,
+                               const std::string& args)
+{
+    return run_command(cosim() + " run " + ssd.string() + " --out " + (dir / out).string() + " -q " + args);
+}
+
+/// Records one second of the driver alone into DIR/drive.log; returns the log's text.
+std::string record_driver_only(const temp_dir& dir)
+{
+    const auto r = run(driver_only(dir), dir, "rec", "--record-drive " + (dir / "drive.log").string());
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    return slurp(dir / "drive.log");
+}
+
+/// The lines of `text`.
+std::vector<std::string> lines(const std::string& text)
+{
+    std::vector<std::string> v;
+    std::istringstream in(text);
+    for (std::string l; std::getline(in, l);) v.push_back(l);
+    return v;
+}
+
+/// The columns of a results.csv by name (the values as text).
+std::map<std::string, std::vector<std::string>> columns(const std::filesystem::path& csv)
+{
+    const auto rows = lines(slurp(csv));
+    std::map<std::string, std::vector<std::string>> out;
+    std::vector<std::string> names;
+    std::istringstream h(rows.at(0));
+    for (std::string n; std::getline(h, n, ',');) names.push_back(n);
+    for (std::size_t k = 1; k < rows.size(); ++k) {
+        std::istringstream r(rows[k]);
+        std::size_t c = 0;
+        for (std::string v; std::getline(r, v, ',') && c < names.size(); ++c) out[names[c]].push_back(v);
+    }
+    return out;
+}
+
+} // namespace
+
+TEST(DriverFmu, InspectListsTheContractVariables)
+{
+    const auto r = run_command(cosim() + " inspect " + fmu("driver"));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    for (const char* v : {"speed ", "speed_limit", "leader_gap", "leader_speed", "tls_state", "tls_dist", "lane_d_left",
+                          "lane_d_right", "throttle", "brake", "steer_driver", "lka_mode", "lane_select", "gear_cmd",
+                          "mode", "drive_log", "manoeuvres", "seed", "reaction_delay", "drift_amplitude", "noise_std"})
+        EXPECT_NE(r.output.find(v), std::string::npos) << v;
+}
+
+TEST(DriverFmu, ParameterStartsAreTheModelDefaults)
+{
+    const auto r = run_command(cosim() + " inspect " + fmu("driver"));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    std::map<std::string, std::string> start; // name → start column
+    for (const auto& l : lines(r.output)) {
+        std::istringstream in(l);
+        std::vector<std::string> w;
+        for (std::string t; in >> t;) w.push_back(t);
+        if (w.size() > 6 && w[3] == "parameter") start[w[0]] = w[6];
+    }
+    const adas::driver::driver_params d;
+    const std::map<std::string, double> want = {
+        {"speed_factor", d.speed_factor}, {"default_speed", d.default_speed}, {"time_headway", d.time_headway},
+        {"min_gap", d.min_gap}, {"max_accel", d.max_accel}, {"comfort_decel", d.comfort_decel},
+        {"accel_exponent", d.accel_exponent}, {"stop_margin", d.stop_margin}, {"throttle_accel", d.throttle_accel},
+        {"brake_decel", d.brake_decel}, {"speed_kp", d.speed_kp}, {"wheelbase", d.wheelbase}, {"preview", d.preview},
+        {"steer_gain", d.steer_gain}, {"heading_gain", d.heading_gain}, {"max_steer", d.max_steer},
+        {"lane_width_default", d.lane_width}, {"reaction_delay", d.reaction_delay},
+        {"drift_amplitude", d.drift_amplitude}, {"drift_period", d.drift_period}, {"noise_std", d.noise_std},
+        {"noise_time", d.noise_time}, {"shift_up_rpm", d.shift_up_rpm}, {"shift_down_rpm", d.shift_down_rpm},
+        {"min_gear_time", d.min_gear_time}, {"seed", static_cast<double>(d.seed)},
+        {"max_gear", static_cast<double>(d.max_gear)}, {"lka_mode_default", static_cast<double>(d.lka_mode)}};
+    for (const auto& [name, value] : want) {
+        ASSERT_TRUE(start.count(name)) << name << " is not a parameter of driver.fmu";
+        EXPECT_DOUBLE_EQ(std::stod(start[name]), value) << name;
+    }
+    EXPECT_EQ(start["auto_shift"], d.auto_shift ? "true" : "false");
+}
+
+TEST(DriverFmu, RecordWritesTheHeaderAndOneRowPerStep)
+{
+    temp_dir dir;
+    const auto log = lines(record_driver_only(dir));
+    ASSERT_EQ(log.size(), 6u + 101u); // header, t = 0 and 100 steps of 10 ms
+    EXPECT_EQ(log[0], "# adas-drive-log 1");
+    EXPECT_EQ(log[1], "# step_ns 10000000");
+    EXPECT_EQ(log[2], "# scenario driver_only");
+    EXPECT_EQ(log[3], "# seed 42");
+    EXPECT_EQ(log[4].rfind("# fmu driver ", 0), 0u);
+    EXPECT_EQ(log[6], "0 0 0 0 1 0 0");
+    EXPECT_EQ(log.back().rfind("1000000000 ", 0), 0u);
+    // standing with the road free: it pulls away (throttle, first gear)
+    EXPECT_NE(log[7].find(" 1 0 1"), std::string::npos) << log[7];
+}
+
+TEST(DriverFmu, ReplayWithAnotherStepIsAnError)
+{
+    temp_dir dir;
+    record_driver_only(dir);
+    const auto r = run(driver_only(dir), dir, "rep", "--step 5ms --replay " + (dir / "drive.log").string());
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("recorded with a step of 10000000 ns, but the driver is stepped with 5000000 ns"),
+              std::string::npos)
+        << r.output;
+}
+
+TEST(DriverFmu, LogEndingBeforeTheStopIsAnError)
+{
+    temp_dir dir;
+    record_driver_only(dir);
+    const auto r = run(driver_only(dir), dir, "rep", "--stop 2 --replay " + (dir / "drive.log").string());
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("the drive log ends at 1 s (row 100), before this step to 1.01 s"), std::string::npos) << r.output;
+}
+
+TEST(DriverFmu, CorruptRowIsAnErrorNamingIt)
+{
+    temp_dir dir;
+    auto log = lines(record_driver_only(dir));
+    const std::size_t row = 50, line = 6 + row; // 0-based line index of row 50
+    log[line] = log[line].substr(0, log[line].find(' ')) + " abc" + log[line].substr(log[line].find(' ', log[line].find(' ') + 1));
+    std::string text;
+    for (const auto& l : log) text += l + "\n";
+    spit(dir / "drive.log", text);
+    const auto r = run(driver_only(dir), dir, "rep", "--replay " + (dir / "drive.log").string());
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("drive.log:57: row 50: throttle 'abc' is not a finite number"), std::string::npos) << r.output;
+}
+
+TEST(DriverFmu, TruncatedLogStopsTheReplayNamingTheRow)
+{
+    temp_dir dir;
+    std::string text = record_driver_only(dir);
+    // cut inside row 60 (line 67): as if the recording had been killed while writing it
+    std::size_t pos = 0;
+    for (int k = 0; k < 66; ++k) pos = text.find('\n', pos) + 1;
+    text.resize(pos + 12);
+    spit(dir / "drive.log", text);
+    const auto r = run(driver_only(dir), dir, "rep", "--replay " + (dir / "drive.log").string());
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("drive.log:67: row 60: the last row has no newline: the log is truncated"), std::string::npos)
+        << r.output;
+    EXPECT_TRUE(std::filesystem::exists(dir / "rep" / "summary.json"));
+}
+
+TEST(DriverFmu, WrongFormatVersionIsAnError)
+{
+    temp_dir dir;
+    std::string text = record_driver_only(dir);
+    text.replace(0, std::string("# adas-drive-log 1").size(), "# adas-drive-log 9");
+    spit(dir / "drive.log", text);
+    const auto r = run(driver_only(dir), dir, "rep", "--replay " + (dir / "drive.log").string());
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("drive.log:1: drive log format version 9 is not supported"), std::string::npos) << r.output;
+}
+
+TEST(DriverFmu, AnotherStartTimeIsAnError)
+{
+    temp_dir dir;
+    record_driver_only(dir);
+    const auto r = run(driver_only(dir, 0.5), dir, "rep", "--replay " + (dir / "drive.log").string());
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("row 0: the drive log starts at 0 s but this run starts at 0.5 s"), std::string::npos) << r.output;
+}
+
+TEST(DriverFmu, ReplayNeedsExactlyOneDriverComponent)
+{
+    temp_dir dir;
+    const std::string chain = std::string(ADAS_TEST_SOURCE_DIR) + "/scenarios/examples/chain.ssd";
+    spit(dir / "x.log", "");
+    auto r = run(chain, dir, "a", "--replay " + (dir / "x.log").string());
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("no component is a driver with drive record/replay"), std::string::npos) << r.output;
+    r = run(driver_only(dir, 0.0, 2), dir, "b", "--replay " + (dir / "x.log").string());
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("several components can record or replay a drive (driver, driver1)"), std::string::npos) << r.output;
+    r = run(driver_only(dir), dir, "c", "--replay " + (dir / "x.log").string() + " --record-drive " + (dir / "y.log").string());
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("--replay and --record-drive exclude each other"), std::string::npos) << r.output;
+}
+
+TEST(DriverFmu, RecordWithoutALogAndABadManoeuvreFileAreErrors)
+{
+    temp_dir dir;
+    auto r = run(driver_only(dir), dir, "a", "--param driver.mode=record");
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("mode record needs the parameter drive_log"), std::string::npos) << r.output;
+    r = run(driver_only(dir), dir, "b", "--param driver.mode=drive");
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("parameter mode is 'drive': use model, record or replay"), std::string::npos) << r.output;
+    spit(dir / "m.txt", "t=1 lka_mode 2\nt=2 wave\n");
+    r = run(driver_only(dir), dir, "c", "--param driver.manoeuvres=" + (dir / "m.txt").string());
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("m.txt:2: unknown action 'wave'"), std::string::npos) << r.output;
+}
+
+#ifdef ADAS_DRIVER_TEST_CITY
+namespace {
+
+const std::string city = std::string(ADAS_TEST_SOURCE_DIR) + "/scenarios/city_driver.ssd";
+
+/// Records `seconds` of the city drive with a manoeuvre script into DIR/city.log and DIR/rec/results.csv.
+void record_city(const temp_dir& dir, int seconds)
+{
+    spit(dir / "city.man", "t=5 lka_mode 2\nt=12 throttle 0.5 1\n");
+    const auto r = run(city, dir, "rec", "--stop " + std::to_string(seconds) + " --record-drive " + (dir / "city.log").string() +
+                                             " --param driver.manoeuvres=" + (dir / "city.man").string());
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+}
+
+} // namespace
+
+TEST(CityDrive, RecordedDriveWithTrafficReplaysBitIdentically)
+{
+    temp_dir dir;
+    record_city(dir, 20);
+    const auto log = lines(slurp(dir / "city.log"));
+    ASSERT_EQ(log.size(), 6u + 2001u); // 20 s of 10 ms driver steps, and t = 0
+    EXPECT_EQ(log[2], "# scenario city_driver");
+    const auto r = run(city, dir, "rep", "--stop 20 --replay " + (dir / "city.log").string());
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const std::string a = slurp(dir / "rec" / "results.csv"), b = slurp(dir / "rep" / "results.csv");
+    EXPECT_GT(a.size(), 100000u);
+    EXPECT_TRUE(a == b) << "record and replay results.csv differ";
+    // and it was a drive: moving off, traffic around, the scripted LKA mode change
+    auto c = columns(dir / "rec" / "results.csv");
+    ASSERT_EQ(c["time"].size(), 10001u);
+    EXPECT_GT(std::stod(c["vehicle.speed"].back()), 5.0);
+    EXPECT_GT(std::stoi(c["traffic.vehicles"].back()), 0);
+    EXPECT_EQ(c["driver.lka_mode"][2000], "1"); // 4 s
+    EXPECT_EQ(c["driver.lka_mode"][3000], "2"); // 6 s
+    EXPECT_EQ(c["driver.throttle"][6250], "0.5"); // 12.5 s: the pulse
+    for (const auto& d : c["vehicle.lane_d_left"]) EXPECT_NE(d, "-1"); // in lane all the way (no junction yet)
+}
+
+TEST(CityDrive, ReplayKeepsTheDriverWhateverElseChanges)
+{
+    // The scenario swap of replay: the same recorded driver in front of another vehicle (the truck) gives the
+    // same driver outputs, step by step, while the vehicle's response differs. Replaying under another system
+    // configuration (SCA vs SCD) is the same swap.
+    temp_dir dir;
+    record_city(dir, 10);
+    const auto r = run(city, dir, "truck", "--stop 10 --replay " + (dir / "city.log").string() + " --param vehicle.vehicle=truck");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    auto a = columns(dir / "rec" / "results.csv"), b = columns(dir / "truck" / "results.csv");
+    for (const char* out : {"driver.throttle", "driver.brake", "driver.steer_driver", "driver.lka_mode", "driver.lane_select"})
+        EXPECT_TRUE(a[out] == b[out]) << out;
+    EXPECT_FALSE(a["vehicle.speed"] == b["vehicle.speed"]);
+}
+
+#endif
