@@ -23,12 +23,12 @@ using namespace adas::driver;
 // Value references: indices into the tables below; driver.xml.in lists the same order.
 enum real_vr {
     SPEED, SPEED_LIMIT, LEADER_GAP, LEADER_SPEED, TLS_DIST, LANE_D_LEFT, LANE_D_RIGHT, LANE_WIDTH, VEH_ROAD_ANGLE,
-    ENGINE_RPM, EXT_THROTTLE, EXT_BRAKE, EXT_STEER,
+    ENGINE_RPM, YAW, EXT_THROTTLE, EXT_BRAKE, EXT_STEER,
     THROTTLE, BRAKE, STEER_DRIVER,
     SPEED_FACTOR, DEFAULT_SPEED, TIME_HEADWAY, MIN_GAP, MAX_ACCEL, COMFORT_DECEL, ACCEL_EXPONENT, STOP_MARGIN,
     THROTTLE_ACCEL, BRAKE_DECEL, SPEED_KP, WHEELBASE, PREVIEW, STEER_GAIN, HEADING_GAIN, MAX_STEER,
     LANE_WIDTH_DEFAULT, REACTION_DELAY, DRIFT_AMPLITUDE, DRIFT_PERIOD, NOISE_STD, NOISE_TIME, SHIFT_UP_RPM,
-    SHIFT_DOWN_RPM, MIN_GEAR_TIME,
+    SHIFT_DOWN_RPM, MIN_GEAR_TIME, ANGLE_GATE,
     TARGET_SPEED, ACCEL_CMD, LATERAL_ERROR, DISTANCE,
     N_REALS
 };
@@ -38,7 +38,7 @@ enum integer_vr {
     SEED, MAX_GEAR, LKA_MODE_DEFAULT,
     N_INTEGERS
 };
-enum boolean_vr { ROAD_ANGLE_VALID, CLUTCH_RELEASED, AUTO_SHIFT, STOPPING_FOR_LIGHT, N_BOOLEANS };
+enum boolean_vr { ROAD_ANGLE_VALID, CLUTCH_RELEASED, AUTO_SHIFT, HEADING_HOLD, STOPPING_FOR_LIGHT, N_BOOLEANS };
 enum string_vr { MODE, SOURCE, MANOEUVRES, DRIVE_LOG, SCENARIO, N_STRINGS };
 
 enum class causality { parameter, input, output, local };
@@ -48,7 +48,7 @@ causality real_causality(unsigned vr)
 {
     if (vr <= EXT_STEER) return causality::input;
     if (vr <= STEER_DRIVER) return causality::output;
-    if (vr <= MIN_GEAR_TIME) return causality::parameter;
+    if (vr <= ANGLE_GATE) return causality::parameter;
     return causality::local;
 }
 causality integer_causality(unsigned vr)
@@ -60,13 +60,13 @@ causality integer_causality(unsigned vr)
 causality boolean_causality(unsigned vr)
 {
     if (vr <= CLUTCH_RELEASED) return causality::input;
-    if (vr == AUTO_SHIFT) return causality::parameter;
+    if (vr == AUTO_SHIFT || vr == HEADING_HOLD) return causality::parameter;
     return causality::local;
 }
 
 // Start values of inputs, outputs and locals; the parameters start at driver_params' defaults (reset_values), which
 // driver.xml.in repeats (test_driver_fmu checks that they agree).
-constexpr double real_start[N_REALS] = {0, 0, -1, 0, -1, -1, -1, -1, 0, 0, 0, 0, 0}; // the inputs; the rest 0
+constexpr double real_start[N_REALS] = {0, 0, -1, 0, -1, -1, -1, -1, 0, 0, 0, 0, 0, 0}; // the inputs; the rest 0
 constexpr int integer_start[N_INTEGERS] = {0, 0, -1, 1, 0, 0, 1, 0, 0};
 constexpr bool boolean_start[N_BOOLEANS] = {false, true};
 const char* const string_start[N_STRINGS] = {"model", "model", "", "", ""};
@@ -89,6 +89,7 @@ constexpr real_parameter real_parameters[] = {
     {DRIFT_PERIOD, &driver_params::drift_period}, {NOISE_STD, &driver_params::noise_std},
     {NOISE_TIME, &driver_params::noise_time}, {SHIFT_UP_RPM, &driver_params::shift_up_rpm},
     {SHIFT_DOWN_RPM, &driver_params::shift_down_rpm}, {MIN_GEAR_TIME, &driver_params::min_gear_time},
+    {ANGLE_GATE, &driver_params::angle_gate},
 };
 
 // The co-simulation state machine (FMI 2.0 §4.2.4), as bits so a function lists where it may be called.
@@ -128,6 +129,7 @@ struct instance {
         i[MAX_GEAR] = defaults.max_gear;
         i[LKA_MODE_DEFAULT] = defaults.lka_mode;
         b[AUTO_SHIFT] = defaults.auto_shift;
+        b[HEADING_HOLD] = defaults.heading_hold;
         now = {};
         prepared = false;
         model.reset();
@@ -170,6 +172,7 @@ driver_params params_of(const instance& c)
     p.max_gear = c.i[MAX_GEAR];
     p.lka_mode = c.i[LKA_MODE_DEFAULT];
     p.auto_shift = c.b[AUTO_SHIFT];
+    p.heading_hold = c.b[HEADING_HOLD];
     for (double v : {p.max_accel, p.comfort_decel, p.throttle_accel, p.brake_decel, p.wheelbase})
         if (!(v > 0)) throw adas::error("max_accel, comfort_decel, throttle_accel, brake_decel and wheelbase must be positive");
     if (p.lka_mode < 0 || p.lka_mode > 2) throw adas::error("lka_mode_default must be 0, 1 or 2");
@@ -295,6 +298,7 @@ void do_step(instance& c, adas::sim_time t, adas::sim_duration h)
         in.road_angle_valid = c.b[ROAD_ANGLE_VALID];
         in.lane_index = c.i[LANE_INDEX];
         in.engine_rpm = c.r[ENGINE_RPM];
+        in.yaw = c.r[YAW];
         in.gear = c.i[GEAR];
         in.clutch_released = c.b[CLUTCH_RELEASED];
         out = c.model->step(t, h, in); // the model runs even for external outputs: its diagnostics stay live

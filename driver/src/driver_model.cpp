@@ -10,6 +10,9 @@ namespace {
 
 double clamp(double x, double lo, double hi) { return std::min(std::max(x, lo), hi); }
 
+/// The angle in (−π, π].
+double wrap(double a) { return std::atan2(std::sin(a), std::cos(a)); }
+
 } // namespace
 
 double idm_acceleration(const driver_params& p, double v, double v0, double gap, double v_leader)
@@ -97,9 +100,34 @@ double driver_model::longitudinal(const driver_inputs& in)
     return a;
 }
 
+double driver_model::road_angle(sim_duration h, const driver_inputs& in)
+{
+    // The lane camera's angle jumps by about a lane width over its preview when P and Q see different lines (near
+    // or across a line): a person sees the road's direction, not that. The absolute lane direction yaw + angle
+    // changes slowly, so it is filtered (0.2 s), measurements beyond angle_gate from it are rejected (after 0.5 s of
+    // rejections the road has really turned: start again), and it is held where no line is seen.
+    const double hs = to_seconds(h);
+    if (in.road_angle_valid) {
+        const double meas = wrap(in.yaw + in.veh_road_angle);
+        const double innovation = wrap(meas - dir_);
+        if (!have_dir_) {
+            dir_ = meas;
+            have_dir_ = true;
+        } else if (std::abs(innovation) <= p_.angle_gate) {
+            dir_ = wrap(dir_ + innovation * std::min(1.0, hs / 0.2));
+            rejected_ = 0.0;
+        } else if ((rejected_ += hs) > 0.5) {
+            dir_ = meas;
+            rejected_ = 0.0;
+        }
+    }
+    return wrap(dir_ - in.yaw);
+}
+
 double driver_model::lateral(sim_time t, sim_duration h, const driver_inputs& in)
 {
-    if (in.lane_width > 0) last_lane_width_ = in.lane_width;
+    // a plausible width only: at a junction's edge both "lines" may be centimetres apart
+    if (in.lane_width >= 2.0 && in.lane_width <= 5.0) last_lane_width_ = in.lane_width;
     const double w = last_lane_width_ > 0 ? last_lane_width_ : p_.lane_width;
     percept now;
     now.lane_index = in.lane_index;
@@ -113,7 +141,13 @@ double driver_model::lateral(sim_time t, sim_duration h, const driver_inputs& in
         now.seen = true;
         now.centre = in.lane_d_left - 0.5 * w;
     }
-    now.angle = in.road_angle_valid ? in.veh_road_angle : 0.0;
+    if (p_.heading_hold) {
+        now.angle = road_angle(h, in);
+        now.has_angle = have_dir_;
+    } else {
+        now.angle = in.road_angle_valid ? in.veh_road_angle : 0.0;
+        now.has_angle = in.road_angle_valid;
+    }
     diag_.lateral_error = now.seen ? -now.centre : 0.0;
 
     // Reaction delay: act on what was seen delay steps ago (the first percept until the line has filled).
@@ -130,15 +164,21 @@ double driver_model::lateral(sim_time t, sim_duration h, const driver_inputs& in
     const double ts = to_seconds(t + h);
     const double drift = p_.drift_period > 0 ? p_.drift_amplitude * std::sin(2.0 * std::numbers::pi * ts / p_.drift_period) : 0.0;
 
-    if (!seen.seen) { // no line (a junction): let the wheel return to straight ahead within about half a second
+    const double x = p_.wheelbase + p_.preview;
+    auto pursue = [&](double y) {
+        steer_ = clamp(std::atan(2.0 * p_.wheelbase * y / (x * x + y * y)), -p_.max_steer, p_.max_steer);
+        return steer_;
+    };
+    if (!seen.seen) {
+        // no line (a junction): keep the lane's direction if it is known, else let the wheel return to straight
+        // ahead within about half a second
+        if (p_.heading_hold && seen.has_angle) return pursue(p_.heading_gain * p_.preview * std::tan(seen.angle));
         steer_ *= std::exp(-hs / 0.5);
         return steer_;
     }
     const double lane_offset = seen.lane_index >= 0 ? (lane_select_ - seen.lane_index) * w : 0.0;
     const double y = p_.steer_gain * (seen.centre + lane_offset + drift + noise_) + p_.heading_gain * p_.preview * std::tan(seen.angle);
-    const double x = p_.wheelbase + p_.preview;
-    steer_ = clamp(std::atan(2.0 * p_.wheelbase * y / (x * x + y * y)), -p_.max_steer, p_.max_steer);
-    return steer_;
+    return pursue(y);
 }
 
 int driver_model::gears(sim_time t, const driver_inputs& in, double throttle)

@@ -44,6 +44,7 @@ struct plant {
             in.road_angle_valid = true;
             in.lane_index = 0;
         }
+        in.yaw = yaw;
         in.gear = 2;
         in.engine_rpm = 2000;
         return in;

@@ -161,9 +161,11 @@ TEST(DriverModel, ReactionDelayActsLater)
     EXPECT_NE(steer_slow[60], steer_slow[0]);
 }
 
-TEST(DriverModel, NoLinesLetsTheWheelReturnToStraight)
+TEST(DriverModel, NoLinesWithoutHeadingHoldLetsTheWheelReturnToStraight)
 {
-    driver_model m(perfect());
+    driver_params p = perfect();
+    p.heading_hold = false;
+    driver_model m(p);
     plant w;
     w.v = 10.0;
     w.y = 1.0;
@@ -178,6 +180,43 @@ TEST(DriverModel, NoLinesLetsTheWheelReturnToStraight)
         last = s;
     });
     EXPECT_LT(std::abs(last.steer_driver), 0.01 * std::abs(steering));
+}
+
+TEST(DriverModel, HeadingHoldKeepsTheLaneDirectionThroughAJunction)
+{
+    driver_model m(perfect());
+    plant w;
+    w.v = 10.0;
+    w.y = 1.0;
+    run(m, w, 1.0); // turning back towards the centre: heading to the right of the lane
+    ASSERT_LT(w.yaw, -0.01);
+    w.lines_visible = false; // 50 m of junction
+    run(m, w, 5.0);
+    EXPECT_LT(std::abs(w.yaw), 0.01); // it steered back to the lane's direction and kept it
+}
+
+TEST(DriverModel, HeadingHoldRejectsAJumpingRoadAngle)
+{
+    // The camera's angle jumps when its two measuring points see different lines; the driver's estimate of the
+    // lane direction ignores jumps beyond angle_gate, so the steering stays calm.
+    driver_params p = perfect();
+    auto steer_with_jumps = [&](bool hold) {
+        p.heading_hold = hold;
+        driver_model m(p);
+        plant w;
+        w.v = 12.0;
+        double worst = 0.0;
+        for (int k = 0; k < 500; ++k) {
+            auto in = w.inputs(p);
+            if (k % 100 >= 50 && k % 100 < 60) in.veh_road_angle += 0.3; // 0.1 s of a wrong line at Q, every second
+            const auto s = m.step(adas::sim_time{adas::from_seconds(0.01 * k)}, std::chrono::milliseconds(10), in);
+            w.advance(s, p, 0.01);
+            worst = std::max(worst, std::abs(s.steer_driver));
+        }
+        return worst;
+    };
+    EXPECT_LT(steer_with_jumps(true), 0.002);
+    EXPECT_GT(steer_with_jumps(false), 0.02);
 }
 
 TEST(DriverModel, OneLineIsEnoughToFindTheCentre)

@@ -32,7 +32,7 @@ struct driver_params {
     double wheelbase = 2.65;        ///< [m]
     double preview = 10.0;          ///< [m] the lane camera's preview distance
     double steer_gain = 0.5;        ///< gain on the lateral offset of the lane centre
-    double heading_gain = 0.5;      ///< gain on the heading error (preview · tan(veh_road_angle))
+    double heading_gain = 1.0;      ///< gain on the heading error (preview · tan(veh_road_angle))
     double max_steer = 0.5;         ///< [rad] road-wheel angle limit
     double lane_width = 3.2;        ///< [m] assumed when only one line is seen and the vehicle gives none
     // imperfection
@@ -42,6 +42,10 @@ struct driver_params {
     double noise_std = 0.05;        ///< [m] standard deviation of the random part of the lateral aim
     double noise_time = 1.0;        ///< [s] its correlation time (first-order filtered white noise)
     std::uint64_t seed = 42;        ///< of the noise
+    // lane direction estimate
+    bool heading_hold = true;       ///< estimate the lane direction from yaw + veh_road_angle (outliers rejected) and
+                                    ///< hold it through junctions; needs the yaw input
+    double angle_gate = 0.1;        ///< [rad] measurements further than this from the estimate are rejected
     // gears
     bool auto_shift = true;         ///< command gears by engine speed
     double shift_up_rpm = 3500;
@@ -65,6 +69,7 @@ struct driver_inputs {
     double veh_road_angle = 0.0;
     bool road_angle_valid = false;
     int lane_index = -1;            ///< lanes to the right road edge; < 0 unknown
+    double yaw = 0.0;               ///< [rad] vehicle heading (for heading_hold)
     double engine_rpm = 0.0;
     int gear = 0;
     bool clutch_released = true;
@@ -99,8 +104,10 @@ private:
         bool seen = false;
         double centre = 0.0;   ///< lane centre relative to the measuring point, left positive
         double angle = 0.0;    ///< lane direction relative to the heading
+        bool has_angle = false;
         int lane_index = -1;
     };
+    double road_angle(sim_duration h, const driver_inputs& in);
     void apply_manoeuvres(sim_time t_end);
     double longitudinal(const driver_inputs& in);
     double lateral(sim_time t, sim_duration h, const driver_inputs& in);
@@ -115,6 +122,9 @@ private:
     double noise_ = 0.0;
     double steer_ = 0.0;
     double last_lane_width_ = -1.0;
+    bool have_dir_ = false;
+    double dir_ = 0.0;       ///< estimated absolute lane direction
+    double rejected_ = 0.0;  ///< [s] how long measurements have been rejected in a row
     double v_ref_ = 0.0;
     bool started_ = false;
     int lka_mode_, lane_select_ = 0, gear_cmd_ = 0;
