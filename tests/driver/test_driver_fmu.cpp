@@ -153,6 +153,53 @@ TEST(DriverFmu, RecordWritesTheHeaderAndOneRowPerStep)
     EXPECT_NE(log[7].find(" 1 0 1"), std::string::npos) << log[7];
 }
 
+TEST(DriverFmu, ExternalSourceIsPassedOnRecordedAndReplayed)
+{
+    // source = external: the outputs are the ext_* inputs (here a clock: throttle = 0.1 t, steer = −0.01 t), recorded
+    // like the model's and replayed without the clock's influence.
+    temp_dir dir;
+    const std::string ssd = R"(<?xml version="1.0" encoding="UTF-8"?>
+<ssd:SystemStructureDescription version="1.0" name="external"
+  xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription"
+  xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon"
+  xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues"
+  xmlns:adas="http://adas-cosim.org/SSP/1">
+  <ssd:System name="external">
+    <ssd:Elements>
+      <ssd:Component name="clock" source=")" + fmu("clock") + R"("/>
+      <ssd:Component name="driver" source=")" + fmu("driver") + R"(">
+        <ssd:ParameterBindings><ssd:ParameterBinding><ssd:ParameterValues><ssv:ParameterSet version="1.0" name="p">
+          <ssv:Parameters><ssv:Parameter name="source"><ssv:String value="external"/></ssv:Parameter></ssv:Parameters>
+        </ssv:ParameterSet></ssd:ParameterValues></ssd:ParameterBinding></ssd:ParameterBindings>
+      </ssd:Component>
+    </ssd:Elements>
+    <ssd:Connections>
+      <ssd:Connection startElement="clock" startConnector="time" endElement="driver" endConnector="ext_throttle">
+        <ssc:LinearTransformation factor="0.1" offset="0"/></ssd:Connection>
+      <ssd:Connection startElement="clock" startConnector="time" endElement="driver" endConnector="ext_steer">
+        <ssc:LinearTransformation factor="-0.01" offset="0"/></ssd:Connection>
+    </ssd:Connections>
+  </ssd:System>
+  <ssd:DefaultExperiment startTime="0" stopTime="1">
+    <ssd:Annotations><ssc:Annotation type="org.adas-cosim.master"><adas:Master baseStep="10ms"/></ssc:Annotation></ssd:Annotations>
+  </ssd:DefaultExperiment>
+</ssd:SystemStructureDescription>
+)";
+    spit(dir / "external.ssd", ssd);
+    auto r = run(dir / "external.ssd", dir, "rec", "--record-drive " + (dir / "ext.log").string());
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const auto rec = columns(dir / "rec" / "results.csv");
+    ASSERT_EQ(rec.at("driver.throttle").size(), 101u);
+    for (std::size_t k = 1; k < 101; ++k) {
+        // what the driver saw of the clock at the start of its step is its output at the end (Jacobi)
+        EXPECT_DOUBLE_EQ(std::stod(rec.at("driver.throttle")[k]), 0.1 * std::stod(rec.at("clock.time")[k - 1])) << k;
+        EXPECT_DOUBLE_EQ(std::stod(rec.at("driver.steer_driver")[k]), -0.01 * std::stod(rec.at("clock.time")[k - 1])) << k;
+    }
+    r = run(dir / "external.ssd", dir, "rep", "--replay " + (dir / "ext.log").string());
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_TRUE(slurp(dir / "rec" / "results.csv") == slurp(dir / "rep" / "results.csv"));
+}
+
 TEST(DriverFmu, ReplayWithAnotherStepIsAnError)
 {
     temp_dir dir;
