@@ -2,6 +2,7 @@
 // `mode`): model (the driver model drives), record (as model, and every output of every step goes to the drive
 // log), replay (the outputs come from a drive log, row by row, checked against the time and step).
 // Every failure is logged through the FMI logger and answered with fmi2Error, so adas-cosim prints it and stops.
+#include <cerrno>
 #include <cstdarg>
 #include <cstdio>
 #include <cstring>
@@ -116,6 +117,7 @@ struct instance {
     std::unique_ptr<drive_log_writer> writer;
     drive_log replay;
     std::size_t next_row = 0;
+    adas::sim_duration step{}; ///< record: the step of the log
 
     void reset_values()
     {
@@ -242,6 +244,14 @@ void prepare(instance& c)
         std::vector<manoeuvre> script;
         if (!c.s[MANOEUVRES].empty()) script = load_manoeuvres(c.s[MANOEUVRES]);
         c.model.emplace(params_of(c), std::move(script));
+        if (c.mode == instance::mode_kind::record) {
+            // Fail now, not at the first step, if the log cannot be written (the header needs the step: later).
+            std::FILE* f = std::fopen(c.s[DRIVE_LOG].c_str(), "w");
+            if (!f)
+                throw adas::error("cannot create drive log " + c.s[DRIVE_LOG] + ": " + std::strerror(errno) +
+                                  " (check the driver's drive_log parameter and that its directory exists)");
+            std::fclose(f);
+        }
         publish(c, c.external ? external_sample(c, c.now) : c.model->initial_outputs(c.now));
     }
     c.prepared = true;
@@ -318,8 +328,12 @@ void do_step(instance& c, adas::sim_time t, adas::sim_duration h)
                 hd.seed = static_cast<std::uint32_t>(c.i[SEED]);
                 hd.fmu_version = std::string(FMU_MODEL_IDENTIFIER) + " " + DRIVER_VERSION + " " + FMU_GUID;
                 c.writer = std::make_unique<drive_log_writer>(c.s[DRIVE_LOG], hd);
+                c.step = h;
                 c.writer->write(current_outputs(c, t));
             }
+            if (h != c.step)
+                throw adas::error("the driver is stepped with " + std::to_string(h.count()) + " ns after " +
+                                  std::to_string(c.step.count()) + " ns: a drive log needs a constant step");
             c.writer->write(out);
         }
     }
@@ -365,6 +379,7 @@ fmi2Status set_values(instance* c, const char* fn, const fmi2ValueReference vr[]
         if (cs == causality::parameter && c->st == STEP_COMPLETE)
             return c->fail(std::string(fn) + ": parameters are fixed after initialisation (value reference " +
                            std::to_string(vr[k]) + ")");
+        if (cs == causality::parameter) c->prepared = false; // read them again at the end of initialisation
         table[vr[k]] = static_cast<T>(in[k]);
     }
     return fmi2OK;

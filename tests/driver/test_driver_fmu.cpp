@@ -32,8 +32,9 @@ std::string slurp(const std::filesystem::path& p)
 
 void spit(const std::filesystem::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
 
-/// A system of driver components alone (their inputs keep their start values), base step 10 ms.
-std::filesystem::path driver_only(const temp_dir& dir, double start = 0.0, int drivers = 1)
+/// A system of driver components alone (their inputs keep their start values), base step 10 ms (or 2 ms with the
+/// driver stepping every 5 base steps).
+std::filesystem::path driver_only(const temp_dir& dir, double start = 0.0, int drivers = 1, bool multirate = false)
 {
     std::string s = R"(<?xml version="1.0" encoding="UTF-8"?>
 <ssd:SystemStructureDescription version="1.0" name="driver_only"
@@ -45,12 +46,14 @@ std::filesystem::path driver_only(const temp_dir& dir, double start = 0.0, int d
     <ssd:Elements>
 )";
     for (int k = 0; k < drivers; ++k)
-        s += "      <ssd:Component name=\"driver" + std::string(k ? std::to_string(k) : "") + "\" source=\"" + fmu("driver") + "\"/>\n";
+        s += "      <ssd:Component name=\"driver" + std::string(k ? std::to_string(k) : "") + "\" source=\"" + fmu("driver") +
+             "\">" + (multirate ? "<ssd:Annotations><ssc:Annotation type=\"org.adas-cosim.component\"><adas:Component "
+                                   "stepMultiple=\"5\"/></ssc:Annotation></ssd:Annotations>" : "") + "</ssd:Component>\n";
     s += "    </ssd:Elements>\n  </ssd:System>\n  <ssd:DefaultExperiment startTime=\"" + std::to_string(start) +
          "\" stopTime=\"" + std::to_string(start + 1.0) + "\">\n    <ssd:Annotations><ssc:Annotation type=\"org.adas-cosim.master\">"
-         "<adas:Master baseStep=\"10ms\"/></ssc:Annotation></ssd:Annotations>\n  </ssd:DefaultExperiment>\n"
+         "<adas:Master baseStep=\"" + (multirate ? "2ms" : "10ms") + "\"/></ssc:Annotation></ssd:Annotations>\n  </ssd:DefaultExperiment>\n"
          "</ssd:SystemStructureDescription>\n";
-    const auto path = dir / (drivers == 1 ? "driver_only.ssd" : "drivers.ssd");
+    const auto path = dir / (drivers > 1 ? "drivers.ssd" : multirate ? "multirate.ssd" : "driver_only.ssd");
     spit(path, s);
     return path;
 }
@@ -198,6 +201,31 @@ TEST(DriverFmu, ExternalSourceIsPassedOnRecordedAndReplayed)
     r = run(dir / "external.ssd", dir, "rep", "--replay " + (dir / "ext.log").string());
     ASSERT_EQ(r.exit_code, 0) << r.output;
     EXPECT_TRUE(slurp(dir / "rec" / "results.csv") == slurp(dir / "rep" / "results.csv"));
+}
+
+TEST(DriverFmu, AStopBetweenDriverStepsRecordsWholeStepsOnly)
+{
+    // The driver steps every 10 ms on a 2 ms base step; a stop at 1.004 s ends between its steps. It declares no
+    // variable step size, so the master skips its last, partial step: the log holds whole steps only and replays.
+    temp_dir dir;
+    const auto ssd = driver_only(dir, 0.0, 1, true);
+    auto r = run(ssd, dir, "rec", "--stop 1.004 --record-drive " + (dir / "drive.log").string());
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const auto log = lines(slurp(dir / "drive.log"));
+    ASSERT_EQ(log.size(), 6u + 101u);
+    EXPECT_EQ(log.back().rfind("1000000000 ", 0), 0u);
+    r = run(ssd, dir, "rep", "--stop 1.004 --replay " + (dir / "drive.log").string());
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_TRUE(slurp(dir / "rec" / "results.csv") == slurp(dir / "rep" / "results.csv"));
+}
+
+TEST(DriverFmu, AnUnwritableLogFailsBeforeTheFirstStep)
+{
+    temp_dir dir;
+    const auto r = run(driver_only(dir), dir, "rec", "--record-drive " + (dir / "no" / "dir" / "drive.log").string());
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("cannot create drive log"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("at t=0 s"), std::string::npos) << r.output; // during initialisation
 }
 
 TEST(DriverFmu, ReplayWithAnotherStepIsAnError)
