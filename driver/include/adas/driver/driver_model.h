@@ -91,12 +91,15 @@ double idm_acceleration(const driver_params& p, double v, double v0, double gap,
 /// The driver model. step() advances by h and returns the outputs at the end of the step.
 class driver_model {
 public:
+    /// A driver with these parameters and scripted manoeuvres (in file order).
     explicit driver_model(driver_params params, std::vector<manoeuvre> manoeuvres = {});
     /// The outputs before the first step (pedals released, wheel straight, no gear command, lka_mode default).
     drive_sample initial_outputs(sim_time start) const;
     /// Advances from t over h with the inputs seen at t; returns the outputs at t + h.
     drive_sample step(sim_time t, sim_duration h, const driver_inputs& in);
+    /// The internals of the last step.
     const driver_diagnostics& diagnostics() const { return diag_; }
+    /// The parameters it was built with.
     const driver_params& params() const { return p_; }
 
 private:
