@@ -47,6 +47,7 @@ target_sources(adas_systemc INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/src/sc_main_st
 add_library(adas_vp STATIC
   src/arm_insn.cpp
   src/cpu.cpp
+  src/dbc.cpp
   src/elf_loader.cpp
   src/event_queue.cpp
   src/gdb_server.cpp
