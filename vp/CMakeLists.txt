@@ -59,6 +59,7 @@ add_library(adas_vp STATIC
   src/platform_config.cpp
   src/quantum_keeper.cpp
   src/register_bank.cpp
+  src/residual_bus.cpp
   src/router.cpp
   src/sync_strategy.cpp
   src/sysctrl.cpp
