@@ -74,3 +74,21 @@ set_target_properties(adas_vp PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_executable(vp-run cli/vp_run.cpp)
 target_link_libraries(vp-run PRIVATE adas_vp CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+# adas-vp-tool and build/fmus/vp.fmu (docs/vp-residual-bus.md): the FMU's variables are the signals of adas.dbc,
+# listed by the tool itself (--variables) at build time, so the variable list cannot drift from the DBC.
+if(TARGET adas_fip)
+  set(ADAS_VP_DBC ${PROJECT_SOURCE_DIR}/ecu_apps/dbc/adas.dbc)
+  add_executable(adas-vp-tool tool/vp_tool.cpp)
+  target_link_libraries(adas-vp-tool PRIVATE adas_vp adas_fip CLI11::CLI11 nlohmann_json::nlohmann_json)
+  target_compile_definitions(adas-vp-tool PRIVATE ADAS_DEFAULT_DBC="${ADAS_VP_DBC}")
+  if(TARGET fip_adapter AND TARGET fip-package)
+    set(vp_list ${CMAKE_CURRENT_BINARY_DIR}/vp.json)
+    add_custom_command(OUTPUT ${vp_list}
+      COMMAND adas-vp-tool --variables ${ADAS_VP_DBC} -o ${vp_list}
+      DEPENDS adas-vp-tool ${ADAS_VP_DBC}
+      COMMENT "Listing the FMI variables of vp.fmu from adas.dbc" VERBATIM)
+    adas_add_tool_fmu(vp VARIABLES ${vp_list} TOOL adas-vp-tool ARGS --dbc \${FMU_RESOURCES}/adas.dbc
+      RESOURCES ${ADAS_VP_DBC})
+  endif()
+endif()

@@ -35,3 +35,11 @@ if(GDB_MULTIARCH)
 else()
   message(STATUS "tests/vp: gdb-multiarch not found, the gdb session test is skipped (apt-get install gdb-multiarch)")
 endif()
+
+# vp.fmu through the real adas-cosim (needs the FIP adapter and the test FMUs).
+if(TARGET vp_fmu)
+  adas_vp_test(test_vp_fmu test_vp_fmu.cpp)
+  target_link_libraries(test_vp_fmu PRIVATE pugixml::pugixml)
+  target_compile_definitions(test_vp_fmu PRIVATE ADAS_TEST_FMU_DIR="${ADAS_FMU_DIR}")
+  add_dependencies(test_vp_fmu vp_fmu clock_fmu gain_fmu adas-cosim adas-vp-tool)
+endif()

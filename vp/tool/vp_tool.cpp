@@ -1,0 +1,403 @@
+// adas-vp-tool: the virtual platform as a FIP tool (build/fmus/vp.fmu through the generic adapter,
+// docs/vp-residual-bus.md). Its FMI variables are the signals of a DBC: the ones the residual-bus node RBS sends
+// are inputs, the others outputs. fmi2DoStep(t, h) packs the inputs of t into the frames due at t and runs the
+// platform to t + h; the residual-bus node and the CAN bus exchange at every quantum boundary.
+//
+//   adas-vp-tool --dbc adas.dbc --fip ENDPOINT       what vp.fmu runs
+//   adas-vp-tool --variables adas.dbc [-o vp.json]   the FMU's variable list (fip-package input), built from the DBC
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "adas/fip/tool.h"
+#include "adas/vp/can.h"
+#include "adas/vp/dbc.h"
+#include "adas/vp/platform.h"
+#include "adas/vp/residual_bus.h"
+
+namespace {
+
+using namespace adas;
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+/// The FMI type of a signal: 1-bit unsigned integers are Booleans, other factor-1/offset-0 signals Integers,
+/// the rest Reals. A signal attribute "FmiType" ("Real", "Integer" or "Boolean") overrides the rule.
+fip::value_type fmi_type(const vp::dbc::signal& s)
+{
+    if (auto it = s.attributes.find("FmiType"); it != s.attributes.end()) {
+        if (it->second == "Real") return fip::value_type::real;
+        if (it->second == "Integer") return fip::value_type::integer;
+        if (it->second == "Boolean") return fip::value_type::boolean;
+        throw error(at_location("", s.line, "signal '" + s.name + "': FmiType '" + it->second +
+                                                "' is not Real, Integer or Boolean"));
+    }
+    if (s.is_integer() && s.length == 1 && !s.is_signed) return fip::value_type::boolean;
+    if (s.is_integer() && s.length <= 32) return fip::value_type::integer;
+    return fip::value_type::real;
+}
+
+const char* type_text(fip::value_type t)
+{
+    switch (t) {
+    case fip::value_type::integer: return "Integer";
+    case fip::value_type::boolean: return "Boolean";
+    case fip::value_type::string: return "String";
+    default: return "Real";
+    }
+}
+
+std::string hex_id(const vp::dbc::message& m)
+{
+    std::ostringstream o;
+    o << "0x" << std::hex << std::uppercase << m.id;
+    return o.str();
+}
+
+std::string signal_description(const vp::dbc::message& m, const vp::dbc::signal& s)
+{
+    std::string d = s.comment.empty() ? std::string() : s.comment + "; ";
+    return d + "CAN " + hex_id(m) + " " + m.name + " (" + m.transmitter + ")";
+}
+
+/// The tool's parameters with their start values (the variable list says the same).
+struct parameters {
+    std::string platform;
+    double quantum = 0;
+    std::int32_t threads = 0;
+    std::string strategy;
+    std::string dbc;
+    std::string stats_file;
+    std::string can_trace;
+};
+
+/// The variable list fip-package turns into vp.fmu's modelDescription.xml.
+json variable_list(const vp::dbc::database& db)
+{
+    json vars = json::array();
+    const parameters p;
+    vars.push_back(json{{"name", "platform"}, {"type", "String"}, {"causality", "parameter"}, {"start", p.platform},
+                    {"description", "platform JSON (docs/vp-platform.md) or one firmware .elf; relative: to the "
+                                    "working directory, then the FMU's resources"}});
+    vars.push_back(json{{"name", "quantum"}, {"type", "Real"}, {"causality", "parameter"}, {"start", p.quantum},
+                    {"unit", "s"}, {"description", "synchronisation quantum; 0: the platform file's"}});
+    vars.push_back(json{{"name", "threads"}, {"type", "Integer"}, {"causality", "parameter"}, {"start", p.threads},
+                    {"description", "host threads; 0: the platform file's"}});
+    vars.push_back(json{{"name", "strategy"}, {"type", "String"}, {"causality", "parameter"}, {"start", p.strategy},
+                    {"description", "thread mapping (per-vecu-threads, single-thread, adaptive); empty: the platform file's"}});
+    vars.push_back(json{{"name", "dbc"}, {"type", "String"}, {"causality", "parameter"}, {"start", p.dbc},
+                    {"description", "DBC mapping the variables to CAN frames; empty: the one packaged in the FMU"}});
+    vars.push_back(json{{"name", "stats_file"}, {"type", "String"}, {"causality", "parameter"}, {"start", p.stats_file},
+                    {"description", "write run statistics as JSON here at terminate; empty: none"}});
+    vars.push_back(json{{"name", "can_trace"}, {"type", "String"}, {"causality", "parameter"}, {"start", p.can_trace},
+                    {"description", "write the residual bus's frames in candump log format here; empty: none"}});
+    const vp::residual_bus rbs(db); // checks the node and unique names
+    for (const auto& e : rbs.endpoints()) {
+        const auto t = fmi_type(*e.signal);
+        json v = {{"name", e.signal->name}, {"type", type_text(t)}, {"causality", e.input ? "input" : "output"},
+                  {"description", signal_description(*e.message, *e.signal)}};
+        const double start = e.signal->initial_value();
+        if (t == fip::value_type::real) {
+            v["start"] = start;
+            if (!e.signal->unit.empty()) v["unit"] = e.signal->unit;
+        } else if (t == fip::value_type::integer) {
+            v["start"] = static_cast<std::int64_t>(std::llround(start));
+        } else {
+            v["start"] = start != 0;
+        }
+        vars.push_back(std::move(v));
+    }
+    return {{"name", "vp"},
+            {"description", "SystemC/TLM virtual platform of Cortex-A15 vECUs coupled through the CAN residual bus of " +
+                                db.source.filename().string() + " (docs/vp-residual-bus.md)"},
+            {"default_experiment", {{"start", 0}, {"stop", 10}, {"step", 0.002}}},
+            {"timeouts", {{"connect_s", 30}, {"call_s", 120}, {"free_s", 10}}},
+            {"variables", vars}};
+}
+
+/// `name` as given when it exists (absolute, or relative to the working directory), else inside `resources`.
+fs::path resolve_input(const std::string& name, const fs::path& resources, const char* what)
+{
+    const fs::path p(name);
+    std::error_code ec;
+    if (fs::is_regular_file(p, ec)) return p;
+    std::string tried = fs::absolute(p, ec).string();
+    if (p.is_relative() && !resources.empty()) {
+        if (fs::is_regular_file(resources / p, ec)) return resources / p;
+        tried += ", " + (resources / p).string();
+    }
+    throw error(std::string(what) + " '" + name + "' not found (tried " + tried + ")");
+}
+
+const char* state_name(vp::vecu_state s)
+{
+    switch (s) {
+    case vp::vecu_state::running: return "running";
+    case vp::vecu_state::exited: return "exited";
+    case vp::vecu_state::faulted: return "faulted";
+    case vp::vecu_state::killed: return "killed";
+    }
+    return "?";
+}
+
+class vp_tool final : public fip::tool {
+public:
+    vp_tool(vp::dbc::database db, fs::path dbc_file) : tool("vp"), declared_db_(std::move(db)), dbc_file_(std::move(dbc_file))
+    {
+        const vp::residual_bus probe(declared_db_);
+        for (const auto& e : probe.endpoints()) {
+            signals_.push_back({e.signal->name, e.input, fmi_type(*e.signal)});
+            values_.push_back(e.signal->initial_value());
+        }
+    }
+
+    void declare(fip::variables& v) override
+    {
+        v.bind("platform", p_.platform).parameter();
+        v.bind("quantum", p_.quantum).parameter().unit("s");
+        v.bind("threads", p_.threads).parameter();
+        v.bind("strategy", p_.strategy).parameter();
+        v.bind("dbc", p_.dbc).parameter();
+        v.bind("stats_file", p_.stats_file).parameter();
+        v.bind("can_trace", p_.can_trace).parameter();
+        for (std::size_t i = 0; i < signals_.size(); ++i) {
+            const auto& s = signals_[i];
+            double& value = values_[i];
+            fip::variable* var = nullptr;
+            switch (s.type) {
+            case fip::value_type::boolean:
+                var = &v.bind_boolean(s.name, [&value] { return value != 0; }, [&value](bool b) { value = b ? 1 : 0; });
+                break;
+            case fip::value_type::integer:
+                var = &v.bind_integer(s.name, [&value] { return static_cast<std::int32_t>(std::llround(value)); },
+                                      [&value](std::int32_t n) { value = n; });
+                break;
+            default: var = &v.bind_real(s.name, [&value] { return value; }, [&value](double d) { value = d; });
+            }
+            if (s.input) var->input();
+            else var->output();
+        }
+    }
+
+    void instantiate(const fip::instance_info& info) override { resources_ = info.resource_dir; }
+
+    void setup(sim_time start, std::optional<sim_time>) override { start_ = start; }
+
+    void exit_initialization() override
+    {
+        if (p_.platform.empty())
+            throw error("the parameter 'platform' is empty: give a platform JSON file (docs/vp-platform.md) or a "
+                        "firmware .elf");
+        const fs::path pf = resolve_input(p_.platform, resources_, "platform");
+        vp::platform_config cfg = pf.extension() == ".json" ? vp::load_platform_config(pf) : vp::single_vecu_platform(pf);
+        if (p_.quantum < 0) throw error("quantum " + std::to_string(p_.quantum) + " s must be >= 0 (0: the platform file's)");
+        if (p_.quantum > 0) cfg.quantum = from_seconds(p_.quantum);
+        if (p_.threads < 0) throw error("threads must be >= 0 (0: the platform file's)");
+        if (p_.threads > 0) cfg.threads = static_cast<unsigned>(p_.threads);
+        if (!p_.strategy.empty()) cfg.strategy = p_.strategy;
+        for (auto& v : cfg.vecus) v.uart.console = false; // stdout is the tool's log file; UART files stay
+
+        vp::dbc::database db = declared_db_;
+        fs::path dbc_used = dbc_file_;
+        if (!p_.dbc.empty()) {
+            dbc_used = resolve_input(p_.dbc, resources_, "dbc");
+            db = vp::dbc::load(dbc_used);
+        }
+        rbs_ = std::make_unique<vp::residual_bus>(std::move(db));
+        index_.clear();
+        for (const auto& s : signals_) {
+            const auto i = rbs_->index_of(s.name);
+            if (!i || rbs_->endpoints()[*i].input != s.input)
+                throw error(dbc_used.string() + ": " + (i ? "signal '" + s.name + "' is sent by another node" :
+                                                            "no signal '" + s.name + "'") +
+                            " (the FMU was built from " + dbc_file_.filename().string() + ", where " + s.name + " is an " +
+                            (s.input ? "input sent by RBS" : "output") + "; a replacement DBC must keep its signals)");
+            index_.push_back(*i);
+        }
+
+        platform_ = std::make_unique<vp::platform>(cfg);
+        bus_ = std::make_unique<vp::can_bus>("can0", 500'000);
+        bus_->attach(*rbs_);
+        if (!p_.can_trace.empty()) bus_->trace_to(p_.can_trace);
+        platform_->on_quantum_boundary([this](sim_time b) {
+            bus_->exchange(b);
+            rbs_->deliver(b);
+            // The frames due at the step's end carry the next step's inputs (sent in step()).
+            if (b < step_end_) rbs_->send_due(b);
+        });
+        publish();
+        std::string what = "platform " + pf.string() + ": " + std::to_string(cfg.vecus.size()) + " vECU(s), quantum " +
+                           std::to_string(to_seconds(cfg.quantum) * 1e6) + " us, " + platform_->strategy().name() + ", " +
+                           std::to_string(platform_->strategy().threads()) + " thread(s); DBC " + dbc_used.string();
+        log_info(what);
+    }
+
+    void step(sim_time t, sim_duration h) override
+    {
+        if (!platform_) throw error("step before initialisation");
+        const sim_time now = sim_time{t - start_};
+        const sim_time end = now + h;
+        for (std::size_t i = 0; i < signals_.size(); ++i)
+            if (signals_[i].input) rbs_->set(index_[i], values_[i]);
+        step_end_ = end;
+        rbs_->send_due(now);
+        platform_->run_until(end);
+        for (auto* v : platform_->vecus())
+            if (v->state() == vp::vecu_state::faulted) throw error(v->fault_message());
+        if (platform_->time() < end && !stopped_reported_) {
+            stopped_reported_ = true;
+            log_warning("every vECU has stopped at t = " + std::to_string(to_seconds(platform_->time())) +
+                        " s; the outputs keep their last values");
+        }
+        rbs_->deliver(end);
+        publish();
+    }
+
+    void terminate() override
+    {
+        if (!platform_) return;
+        platform_->finish();
+        bus_->flush();
+        const json stats = statistics();
+        for (const auto& v : stats["vecus"])
+            log_info("vECU " + v["name"].get<std::string>() + ": " + v["state"].get<std::string>() + ", " +
+                     std::to_string(v["instructions"].get<std::uint64_t>()) + " instructions, " +
+                     std::to_string(v["mips"].get<double>()) + " MIPS, idle " +
+                     std::to_string(100 * v["idle_share"].get<double>()) + " %");
+        const auto& c = stats["can"];
+        log_info("CAN " + c["bus"].get<std::string>() + ": " + std::to_string(c["frames"].get<std::uint64_t>()) +
+                 " frames, load " + std::to_string(100 * c["load"].get<double>()) + " %, residual bus sent " +
+                 std::to_string(c["rbs"]["frames_sent"].get<std::uint64_t>()) + " received " +
+                 std::to_string(c["rbs"]["frames_received"].get<std::uint64_t>()) + " overruns " +
+                 std::to_string(c["rbs"]["overruns"].get<std::uint64_t>()));
+        if (!p_.stats_file.empty()) {
+            std::ofstream f(p_.stats_file);
+            if (!f) throw error("cannot write the stats_file " + p_.stats_file);
+            f << stats.dump(2) << "\n";
+        }
+    }
+
+private:
+    struct signal_info {
+        std::string name;
+        bool input;
+        fip::value_type type;
+    };
+
+    void publish()
+    {
+        for (std::size_t i = 0; i < signals_.size(); ++i)
+            if (!signals_[i].input) values_[i] = rbs_->get(index_[i]);
+    }
+
+    json statistics() const
+    {
+        json js;
+        const auto elapsed = platform_->time().time_since_epoch();
+        js["simulated_s"] = to_seconds(elapsed);
+        js["wall_s"] = platform_->wall_seconds();
+        js["quantum_s"] = to_seconds(platform_->quantum());
+        js["strategy"] = platform_->strategy().name();
+        js["threads"] = platform_->strategy().threads();
+        js["quanta"] = platform_->quanta();
+        js["vecus"] = json::array();
+        const double wall = std::max(platform_->wall_seconds(), 1e-9);
+        for (auto* v : platform_->vecus()) {
+            const auto s = v->stats();
+            json jv;
+            jv["name"] = v->name();
+            jv["state"] = state_name(v->state());
+            jv["exit_code"] = v->exit_code();
+            jv["instructions"] = s.instructions;
+            jv["cycles"] = s.cycles;
+            jv["idle_share"] = s.cycles ? static_cast<double>(s.idle_cycles) / static_cast<double>(s.cycles) : 0.0;
+            jv["mips"] = static_cast<double>(s.instructions) / wall / 1e6;
+            jv["interrupts"] = s.interrupts;
+            if (v->state() == vp::vecu_state::faulted) jv["fault"] = v->fault_message();
+            js["vecus"].push_back(jv);
+        }
+        const auto& bs = bus_->stats();
+        const auto& rs = rbs_->stats();
+        js["can"] = {{"bus", bus_->name()},
+                     {"bitrate", bus_->bitrate()},
+                     {"frames", bs.frames},
+                     {"bits", bs.bits},
+                     {"arbitration_losses", bs.arbitration_losses},
+                     {"load", elapsed.count() > 0 ? bus_->load(elapsed) : 0.0},
+                     {"rbs",
+                      {{"frames_queued", rs.frames_queued},
+                       {"frames_sent", rs.frames_sent},
+                       {"frames_received", rs.frames_received},
+                       {"frames_ignored", rs.frames_ignored},
+                       {"overruns", rs.overruns}}}};
+        return js;
+    }
+
+    vp::dbc::database declared_db_;
+    fs::path dbc_file_;
+    std::vector<signal_info> signals_;
+    std::vector<double> values_;     // per signal, what the FMI side sees
+    std::vector<std::size_t> index_; // per signal, its endpoint in rbs_
+    parameters p_;
+    fs::path resources_;
+    sim_time start_{};
+    sim_time step_end_{};
+    bool stopped_reported_ = false;
+    std::unique_ptr<vp::residual_bus> rbs_;
+    std::unique_ptr<vp::platform> platform_;
+    std::unique_ptr<vp::can_bus> bus_;
+};
+
+} // namespace
+
+int main(int argc, char** argv)
+{
+    fip::serve_options serve;
+    try {
+        serve = fip::extract_serve_options(argc, argv);
+    } catch (const std::exception& e) {
+        std::cerr << "adas-vp-tool: " << e.what() << '\n';
+        return 2;
+    }
+    CLI::App app{"adas-vp-tool — the virtual platform as a FIP tool (vp.fmu); its variables are a DBC's signals"};
+    std::string dbc_file = ADAS_DEFAULT_DBC, variables_of, out;
+    app.add_option("--dbc", dbc_file, "DBC whose signals are the tool's FMI variables (default: " ADAS_DEFAULT_DBC ")");
+    app.add_option("--variables", variables_of, "Print the FMU variable list (fip-package JSON) of this DBC and exit");
+    app.add_option("-o,--out", out, "With --variables: write the list to this file instead of stdout");
+    if (serve.help) {
+        std::cout << app.help() << "\n";
+    } else {
+        try {
+            app.parse(argc, argv);
+        } catch (const CLI::ParseError& e) {
+            return app.exit(e);
+        }
+    }
+    try {
+        if (!variables_of.empty()) {
+            const std::string text = variable_list(vp::dbc::load(variables_of)).dump(2) + "\n";
+            if (out.empty()) {
+                std::cout << text;
+            } else {
+                std::ofstream f(out);
+                if (!f) throw error("cannot write " + out);
+                f << text;
+            }
+            return 0;
+        }
+        vp_tool tool(vp::dbc::load(dbc_file), dbc_file);
+        return fip::serve(tool, serve);
+    } catch (const std::exception& e) {
+        std::cerr << "adas-vp-tool: " << e.what() << '\n';
+        return 1;
+    }
+}
