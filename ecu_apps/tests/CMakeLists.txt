@@ -16,3 +16,6 @@ adas_add_firmware(can_ping SOURCES can_ping.c LIBRARIES bsp)
 adas_add_firmware(can_pong SOURCES can_pong.c LIBRARIES bsp)
 adas_add_firmware(can_arb_high SOURCES can_arb.c LIBRARIES bsp DEFINES MY_ID=0x120 BLOCKER=1)
 adas_add_firmware(can_arb_low SOURCES can_arb.c LIBRARIES bsp DEFINES MY_ID=0x110)
+# Residual-bus echo (tests/vp/test_vp_fmu.cpp): answers vp.fmu's adas.dbc frames with a known function.
+adas_add_firmware(can_echo_lka SOURCES can_echo.c LIBRARIES bsp DEFINES ROLE_LKA=1)
+adas_add_firmware(can_echo_atc SOURCES can_echo.c LIBRARIES bsp DEFINES ROLE_ATC=1)

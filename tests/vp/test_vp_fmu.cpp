@@ -90,9 +90,9 @@ TEST(VpFmu, ModelDescriptionListsTheSignalsOfTheDbc)
     EXPECT_EQ(vars["clutch_released"].second, "Boolean");
     EXPECT_EQ(vars["lka_mode"].second, "Integer");
     EXPECT_EQ(vars["engine_rpm"].second, "Real");
-    for (const char* p : {"platform", "quantum", "threads", "strategy", "dbc", "stats_file", "can_trace"})
+    for (const char* p : {"platform", "quantum", "threads", "strategy", "dbc", "can_bus", "stats_file", "can_trace"})
         EXPECT_EQ(vars[p].first, "parameter") << p;
-    EXPECT_EQ(vars.size(), signals + 7);
+    EXPECT_EQ(vars.size(), signals + 8);
 }
 
 TEST(VpFmu, ToolPrintsTheVariableListOfADbc)
@@ -187,4 +187,79 @@ TEST(VpFmu, MissingPlatformIsAnErrorThatSaysWhatToSet)
                                 " --param vp.platform=nope.json");
     EXPECT_NE(r2.exit_code, 0);
     EXPECT_NE(r2.output.find("platform 'nope.json' not found"), std::string::npos) << r2.output;
+}
+
+namespace {
+
+/// Runs clock → vp.lane_d_left with the echo firmware (LKA on ecu0, ATC on ecu1) for `stop` seconds; returns
+/// results.csv's rows.
+std::vector<std::vector<std::string>> run_echo(const adas::test_support::temp_dir& d, const std::string& tag,
+                                               int threads, const std::string& strategy = "per-vecu-threads")
+{
+    const auto platform = d / ("echo_" + tag + ".json");
+    std::ofstream(platform) << R"({"quantum": "1ms", "vecus": [
+  {"name": "lka", "firmware": ")" << adas::vp::test::firmware("can_echo_lka").string() << R"(", "uart": "none"},
+  {"name": "atc", "firmware": ")" << adas::vp::test::firmware("can_echo_atc").string() << R"(", "uart": "none"}]})";
+    adas::test::ssd_builder b;
+    b.name = "vp_echo";
+    b.stop = 0.1;
+    b.base_step = "0.002";
+    b.component("clock", "clock").component("vp", "vp");
+    b.connect("clock.time", "vp.lane_d_left");
+    const auto ssd = b.write(d, "echo_" + tag + ".ssd");
+    const auto out = d / ("out_" + tag);
+    const auto r = run_command(adas::test::cosim() + " run " + ssd.string() + " -q --out " + out.string() +
+                               " --param vp.platform=" + platform.string() + " --param vp.lane_d_right=0.75" +
+                               " --param vp.lka_mode=2 --param vp.threads=" + std::to_string(threads) +
+                               " --param vp.strategy=" + strategy + " --param vp.stats_file=" +
+                               (d / ("stats_" + tag + ".json")).string());
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    return read_csv(out / "results.csv");
+}
+
+std::size_t column(const std::vector<std::string>& head, const std::string& name)
+{
+    const auto it = std::find(head.begin(), head.end(), name);
+    EXPECT_NE(it, head.end()) << name;
+    return static_cast<std::size_t>(it - head.begin());
+}
+
+} // namespace
+
+TEST(VpFmu, FirmwareAnswersTheResidualBusOneStepLater)
+{
+    adas::test_support::temp_dir d;
+    const auto rows = run_echo(d, "t2", 2);
+    ASSERT_EQ(rows.size(), 52u); // header, t = 0 .. 0.1 s
+    const auto& head = rows[0];
+    const auto t_col = column(head, "time"), steer = column(head, "vp.steer_adas"),
+               active = column(head, "vp.adas_steer_active"), gear = column(head, "vp.gear_cmd");
+    // Step [T, T+2ms], quantum 1 ms: the frame requested at T (lane_d_left = clock time T) is decided at T+1ms
+    // and seen by the firmware then; its answer goes out in the next quantum and is an output at T+2ms. So the
+    // output at t is the function of the input at t − 2 ms: steer_adas = 0.1 · ((t − 0.002) − 0.75).
+    EXPECT_EQ(std::stod(rows[1][steer]), 0.0); // t = 0: nothing received yet
+    EXPECT_EQ(rows[1][active], "0");
+    for (std::size_t i = 2; i < rows.size(); ++i) {
+        const double t = std::stod(rows[i][t_col]);
+        const double input = t - 0.002;
+        EXPECT_NEAR(std::stod(rows[i][steer]), 0.1 * (input - 0.75), 1e-9) << "t = " << t;
+        EXPECT_EQ(rows[i][active], "1") << "t = " << t;
+        EXPECT_EQ(rows[i][gear], "1") << "t = " << t; // lka_mode 2 − 1
+    }
+    std::ifstream sf(d / "stats_t2.json");
+    const auto js = nlohmann::json::parse(sf);
+    EXPECT_EQ(js["threads"], 2);
+    // Requests at 0, 2, .., 98 ms (50), each answered by both vECUs within 2 ms: the last answers arrive at 100 ms.
+    EXPECT_EQ(js["can"]["rbs"]["frames_sent"].get<std::uint64_t>(), 4u * 50u);
+    EXPECT_EQ(js["can"]["rbs"]["frames_received"].get<std::uint64_t>(), 2u * 50u);
+    EXPECT_EQ(js["can"]["rbs"]["overruns"], 0);
+}
+
+TEST(VpFmu, ResultsAreIdenticalForOneAndTwoThreads)
+{
+    adas::test_support::temp_dir d;
+    const auto one = run_echo(d, "t1", 1, "single-thread");
+    const auto two = run_echo(d, "t2", 2, "per-vecu-threads");
+    ASSERT_GT(one.size(), 50u);
+    EXPECT_EQ(one, two);
 }

@@ -76,6 +76,7 @@ struct parameters {
     std::int32_t threads = 0;
     std::string strategy;
     std::string dbc;
+    std::string can_bus;
     std::string stats_file;
     std::string can_trace;
 };
@@ -96,6 +97,9 @@ json variable_list(const vp::dbc::database& db)
                     {"description", "thread mapping (per-vecu-threads, single-thread, adaptive); empty: the platform file's"}});
     vars.push_back(json{{"name", "dbc"}, {"type", "String"}, {"causality", "parameter"}, {"start", p.dbc},
                     {"description", "DBC mapping the variables to CAN frames; empty: the one packaged in the FMU"}});
+    vars.push_back(json{{"name", "can_bus"}, {"type", "String"}, {"causality", "parameter"}, {"start", p.can_bus},
+                    {"description", "the platform's CAN bus the residual bus joins; empty: the first (a platform "
+                                    "without CAN gets a private can0 at 500 kbit/s)"}});
     vars.push_back(json{{"name", "stats_file"}, {"type", "String"}, {"causality", "parameter"}, {"start", p.stats_file},
                     {"description", "write run statistics as JSON here at terminate; empty: none"}});
     vars.push_back(json{{"name", "can_trace"}, {"type", "String"}, {"causality", "parameter"}, {"start", p.can_trace},
@@ -167,6 +171,7 @@ public:
         v.bind("threads", p_.threads).parameter();
         v.bind("strategy", p_.strategy).parameter();
         v.bind("dbc", p_.dbc).parameter();
+        v.bind("can_bus", p_.can_bus).parameter();
         v.bind("stats_file", p_.stats_file).parameter();
         v.bind("can_trace", p_.can_trace).parameter();
         for (std::size_t i = 0; i < signals_.size(); ++i) {
@@ -225,11 +230,20 @@ public:
         }
 
         platform_ = std::make_unique<vp::platform>(cfg);
-        bus_ = std::make_unique<vp::can_bus>("can0", 500'000);
+        own_bus_.reset();
+        if (!p_.can_bus.empty()) {
+            bus_ = &platform_->find_bus(p_.can_bus);
+        } else if (!platform_->can_buses().empty()) {
+            bus_ = platform_->can_buses().front();
+        } else { // no CAN in the platform: the residual bus talks to nobody, but its frames are still traced
+            own_bus_ = std::make_unique<vp::can_bus>("can0", 500'000);
+            bus_ = own_bus_.get();
+        }
         bus_->attach(*rbs_);
         if (!p_.can_trace.empty()) bus_->trace_to(p_.can_trace);
+        // The platform exchanges its buses before the boundary hooks (platform.h): the residual bus follows.
         platform_->on_quantum_boundary([this](sim_time b) {
-            bus_->exchange(b);
+            if (own_bus_) own_bus_->exchange(b);
             rbs_->deliver(b);
             // The frames due at the step's end carry the next step's inputs (sent in step()).
             if (b < step_end_) rbs_->send_due(b);
@@ -237,7 +251,8 @@ public:
         publish();
         std::string what = "platform " + pf.string() + ": " + std::to_string(cfg.vecus.size()) + " vECU(s), quantum " +
                            std::to_string(to_seconds(cfg.quantum) * 1e6) + " us, " + platform_->strategy().name() + ", " +
-                           std::to_string(platform_->strategy().threads()) + " thread(s); DBC " + dbc_used.string();
+                           std::to_string(platform_->strategy().threads()) + " thread(s); residual bus on " + bus_->name() +
+                           ", DBC " + dbc_used.string();
         log_info(what);
     }
 
@@ -354,7 +369,8 @@ private:
     bool stopped_reported_ = false;
     std::unique_ptr<vp::residual_bus> rbs_;
     std::unique_ptr<vp::platform> platform_;
-    std::unique_ptr<vp::can_bus> bus_;
+    std::unique_ptr<vp::can_bus> own_bus_;
+    vp::can_bus* bus_ = nullptr;
 };
 
 } // namespace
