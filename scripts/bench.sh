@@ -18,3 +18,5 @@ build/bin/bench_vehicle --out bench/results/vehicle.json
 build/bin/bench_fip --out bench/results/fip.json
 # Virtual platform (docs/vp.md, "Measured"): MIPS per quantum for 1 and 2 vECUs, 2-thread speedup, idle regime, qemu-system-arm reference; about two minutes.
 build/bin/bench_vp --out bench/results/vp.json
+# vp.fmu (docs/vp-residual-bus.md, "Measured"): cost of a 2 ms step with two echo vECUs, in process and through FIP; seconds.
+build/bin/bench_vp_fmu --out bench/results/vp_fmu.json

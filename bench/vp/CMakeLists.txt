@@ -5,3 +5,16 @@ get_property(fw GLOBAL PROPERTY ADAS_FIRMWARE)
 if(fw)
   add_dependencies(bench_vp ${fw})
 endif()
+
+# bench_vp_fmu: the cost of a vp.fmu step, in process and through FIP (docs/vp-residual-bus.md, "Measured").
+if(TARGET vp_fmu)
+  add_executable(bench_vp_fmu bench_vp_fmu.cpp)
+  target_link_libraries(bench_vp_fmu PRIVATE adas_vp adas_master nlohmann_json::nlohmann_json)
+  target_include_directories(bench_vp_fmu PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_compile_definitions(bench_vp_fmu PRIVATE ADAS_FIRMWARE_DIR="${ADAS_FIRMWARE_DIR}" ADAS_TEST_FMU_DIR="${ADAS_FMU_DIR}"
+    ADAS_DBC_FILE="${PROJECT_SOURCE_DIR}/ecu_apps/dbc/adas.dbc")
+  add_dependencies(bench_vp_fmu vp_fmu)
+  if(fw)
+    add_dependencies(bench_vp_fmu ${fw})
+  endif()
+endif()
