@@ -32,13 +32,13 @@ using json = nlohmann::json;
 
 /// The FMI type of a signal: 1-bit unsigned integers are Booleans, other factor-1/offset-0 signals Integers,
 /// the rest Reals. A signal attribute "FmiType" ("Real", "Integer" or "Boolean") overrides the rule.
-fip::value_type fmi_type(const vp::dbc::signal& s)
+fip::value_type fmi_type(const vp::dbc::signal& s, const fs::path& source)
 {
     if (auto it = s.attributes.find("FmiType"); it != s.attributes.end()) {
         if (it->second == "Real") return fip::value_type::real;
         if (it->second == "Integer") return fip::value_type::integer;
         if (it->second == "Boolean") return fip::value_type::boolean;
-        throw error(at_location("", s.line, "signal '" + s.name + "': FmiType '" + it->second +
+        throw error(at_location(source.string(), s.line, "signal '" + s.name + "': FmiType '" + it->second +
                                                 "' is not Real, Integer or Boolean"));
     }
     if (s.is_integer() && s.length == 1 && !s.is_signed) return fip::value_type::boolean;
@@ -106,7 +106,7 @@ json variable_list(const vp::dbc::database& db)
                     {"description", "write the residual bus's frames in candump log format here; empty: none"}});
     const vp::residual_bus rbs(db); // checks the node and unique names
     for (const auto& e : rbs.endpoints()) {
-        const auto t = fmi_type(*e.signal);
+        const auto t = fmi_type(*e.signal, db.source);
         json v = {{"name", e.signal->name}, {"type", type_text(t)}, {"causality", e.input ? "input" : "output"},
                   {"description", signal_description(*e.message, *e.signal)}};
         const double start = e.signal->initial_value();
@@ -159,7 +159,7 @@ public:
     {
         const vp::residual_bus probe(declared_db_);
         for (const auto& e : probe.endpoints()) {
-            signals_.push_back({e.signal->name, e.input, fmi_type(*e.signal)});
+            signals_.push_back({e.signal->name, e.input, fmi_type(*e.signal, declared_db_.source)});
             values_.push_back(e.signal->initial_value());
         }
     }
