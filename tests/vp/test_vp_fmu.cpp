@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -262,4 +263,36 @@ TEST(VpFmu, ResultsAreIdenticalForOneAndTwoThreads)
     const auto two = run_echo(d, "t2", 2, "per-vecu-threads");
     ASSERT_GT(one.size(), 50u);
     EXPECT_EQ(one, two);
+}
+
+TEST(VpFmu, AnotherDbcWithTheSameSignalsMovesTheFrames)
+{
+    adas::test_support::temp_dir d;
+    // adas.dbc with RBS_LaneGeometry at 0x300 instead of 0x200 (512 → 768).
+    std::ifstream in(adas_dbc_path());
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    for (std::size_t p; (p = text.find(" 512 ")) != std::string::npos;) text.replace(p, 5, " 768 ");
+    std::ofstream(d / "moved.dbc") << text;
+    // And one that lacks a signal of the FMU.
+    std::string missing = text;
+    missing.erase(missing.find(" SG_ road_width"), missing.find('\n', missing.find(" SG_ road_width")) -
+                                                      missing.find(" SG_ road_width") + 1);
+    std::ofstream(d / "missing.dbc") << missing;
+
+    adas::test::ssd_builder b;
+    b.stop = 0.004;
+    b.base_step = "0.002";
+    b.component("vp", "vp");
+    const std::string run = adas::test::cosim() + " run " + b.write(d).string() + " -q --out " + (d / "out").string() +
+                            " --param vp.platform=" + adas::vp::test::firmware("wfi_idle").string();
+    const auto trace = d / "moved.log";
+    const auto r = run_command(run + " --param vp.dbc=" + (d / "moved.dbc").string() + " --param vp.can_trace=" + trace.string());
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    std::set<std::uint32_t> ids;
+    for (const auto& l : read_trace(trace)) ids.insert(l.id);
+    EXPECT_EQ(ids, (std::set<std::uint32_t>{0x201, 0x210, 0x220, 0x300}));
+
+    const auto bad = run_command(run + " --param vp.dbc=" + (d / "missing.dbc").string());
+    EXPECT_NE(bad.exit_code, 0);
+    EXPECT_NE(bad.output.find("no signal 'road_width'"), std::string::npos) << bad.output;
 }

@@ -389,13 +389,15 @@ int main(int argc, char** argv)
     app.add_option("--dbc", dbc_file, "DBC whose signals are the tool's FMI variables (default: " ADAS_DEFAULT_DBC ")");
     app.add_option("--variables", variables_of, "Print the FMU variable list (fip-package JSON) of this DBC and exit");
     app.add_option("-o,--out", out, "With --variables: write the list to this file instead of stdout");
+    app.name(serve.program);
     if (serve.help) {
         std::cout << app.help() << "\n";
     } else {
         try {
             app.parse(argc, argv);
         } catch (const CLI::ParseError& e) {
-            return app.exit(e);
+            app.exit(e);
+            return 2; // bad usage, as for the --fip options
         }
     }
     try {
