@@ -278,10 +278,12 @@ TEST(DbcParse, CycleTimesFromAttributesAndTheirDefault)
 {
     const auto db = dbc::parse(R"(BU_: A
 BO_ 1 one: 1 A
-BO_ 2 two: 1 A
-BO_ 3 three: 1 A
+ SG_ s : 0|8@1+ (0.5,0) [0|100] "" A
 BA_DEF_ BO_ "GenMsgCycleTime" INT 0 65535;
 BA_DEF_ SG_ "GenSigStartValue" INT 0 100000;
+BA_ "GenSigStartValue" SG_ 1 s 20;
+BO_ 2 two: 1 A
+BO_ 3 three: 1 A
 BA_DEF_ "BusType" STRING ;
 BA_DEF_DEF_ "GenMsgCycleTime" 10;
 BA_DEF_DEF_ "BusType" "CAN";
@@ -295,6 +297,8 @@ BA_ "GenMsgCycleTime" BO_ 3 0;
     EXPECT_EQ(db.find("three")->cycle_time, adas::sim_duration(0));
     EXPECT_EQ(db.attribute_definitions.at("GenMsgCycleTime").default_value, "10");
     EXPECT_EQ(db.find("one")->attributes.at("GenMsgCycleTime"), "2");
+    // A signal's start value (raw 20 · 0.5), read although more messages followed the BA_.
+    EXPECT_EQ(db.find("one")->find("s")->initial_value(), 10);
 }
 
 TEST(DbcParse, ErrorsNameTheFileLineAndWhatIsWrong)
@@ -329,6 +333,8 @@ TEST(DbcParse, ErrorsNameTheFileLineAndWhatIsWrong)
          "not an integer >= 0"},
         {head + "BO_ 1 m: 8 A\nBA_DEF_ BO_ \"GenMsgCycleTime\" INT 0 100;\nBA_ \"GenMsgCycleTime\" SG_ 1 x 5;\n", 6,
          "defined for BO_ but given for SG_"},
+        {head + "BO_ 1 m: 8 A\n SG_ x : 0|8@1+ (1,0) [0|0] \"\" A\nBA_DEF_ SG_ \"GenSigStartValue\" INT 0 1000;\n"
+                "BA_ \"GenSigStartValue\" SG_ 1 x 300;\n", 7, "does not fit its 8 bits"},
         {head + "CM_ \"never closed;\n\n", 4, "string not closed"},
         {head + "VAL_ 1 x 0 \"a\"\n", 4, "VAL_ statement not closed"},
     };

@@ -491,14 +491,15 @@ private:
             wrong_object(o);
             message& m = message_by_id(expect_word("the message identifier"));
             m.attributes[name.text] = attribute_literal("the attribute value");
-            values_.push_back({name.text, &m, nullptr, name.line});
+            values_.push_back({name.text, static_cast<std::size_t>(&m - db_.messages.data()), no_signal, name.line});
         } else if (object == "SG_") {
             const token o = lex_.next();
             wrong_object(o);
             message& m = message_by_id(expect_word("the message identifier"));
             signal& s = signal_of(m, expect_word("the signal name"));
             s.attributes[name.text] = attribute_literal("the attribute value");
-            values_.push_back({name.text, &m, &s, name.line});
+            values_.push_back({name.text, static_cast<std::size_t>(&m - db_.messages.data()),
+                                static_cast<std::size_t>(&s - m.signals.data()), name.line});
         } else if (object == "BU_" || object == "EV_") {
             const token o = lex_.next();
             wrong_object(o);
@@ -534,27 +535,29 @@ private:
             const std::string& text = it == m.attributes.end() ? cycle_default : it->second;
             int line = cycle_default_line;
             for (const auto& v : values_)
-                if (v.msg == &m && !v.sig && v.name == "GenMsgCycleTime") line = v.line;
+                if (&db_.messages[v.msg] == &m && v.sig == no_signal && v.name == "GenMsgCycleTime") line = v.line;
             const double ms = integer_value(text, line, "GenMsgCycleTime of message '" + m.name + "'", 0);
             m.cycle_time = std::chrono::milliseconds(static_cast<std::int64_t>(ms));
         }
         for (const auto& v : values_)
-            if (v.sig && v.name == "GenSigStartValue") {
+            if (v.sig != no_signal && v.name == "GenSigStartValue") {
                 // A raw value: it must fit the signal's bits.
-                const double raw = integer_value(v.sig->attributes.at(v.name), v.line,
-                                                 "GenSigStartValue of signal '" + v.sig->name + "'",
-                                                 v.sig->is_signed ? -std::ldexp(1.0, static_cast<int>(v.sig->length) - 1) : 0);
-                const double top = std::ldexp(1.0, static_cast<int>(v.sig->length) - (v.sig->is_signed ? 1 : 0));
+                const signal& s = db_.messages[v.msg].signals[v.sig];
+                const double raw = integer_value(s.attributes.at(v.name), v.line, "GenSigStartValue of signal '" + s.name + "'",
+                                                 s.is_signed ? -std::ldexp(1.0, static_cast<int>(s.length) - 1) : 0);
+                const double top = std::ldexp(1.0, static_cast<int>(s.length) - (s.is_signed ? 1 : 0));
                 if (raw >= top)
-                    fail(v.line, "GenSigStartValue of signal '" + v.sig->name + "' does not fit its " +
-                                     std::to_string(v.sig->length) + " bits");
+                    fail(v.line, "GenSigStartValue of signal '" + s.name + "' does not fit its " +
+                                     std::to_string(s.length) + " bits");
             }
     }
 
+    /// A BA_ value of a message or signal, by index (the vectors may still grow while the file is read).
+    static constexpr std::size_t no_signal = static_cast<std::size_t>(-1);
     struct attribute_use {
         std::string name;
-        message* msg;
-        signal* sig;
+        std::size_t msg;
+        std::size_t sig; // no_signal: a message attribute
         int line;
     };
 
