@@ -296,3 +296,24 @@ TEST(VpFmu, AnotherDbcWithTheSameSignalsMovesTheFrames)
     EXPECT_NE(bad.exit_code, 0);
     EXPECT_NE(bad.output.find("no signal 'road_width'"), std::string::npos) << bad.output;
 }
+
+TEST(VpFmu, ExampleScenarioRuns)
+{
+    // scenarios/examples/vp_echo.ssd with this build's FMUs (ADAS_FMU_PATH) and firmware (a copy of its platform
+    // file pointing at ADAS_FIRMWARE_DIR).
+    adas::test_support::temp_dir d;
+    const auto src = std::filesystem::path(ADAS_TEST_SOURCE_DIR) / "scenarios/examples";
+    std::ifstream in(src / "vp_echo.json");
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string from = "../../build/firmware/";
+    for (std::size_t p; (p = text.find(from)) != std::string::npos;) text.replace(p, from.size(), std::string(ADAS_FIRMWARE_DIR) + "/");
+    std::ofstream(d / "vp_echo.json") << text;
+    const auto r = run_command("cd " + d.path().string() + " && ADAS_FMU_PATH=" + ADAS_TEST_FMU_DIR + " " +
+                               adas::test::cosim() + " run " + (src / "vp_echo.ssd").string() +
+                               " -q --stop 0.1 --out out --param vp.platform=vp_echo.json");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const auto rows = read_csv(d / "out" / "results.csv");
+    ASSERT_EQ(rows.size(), 52u);
+    const auto steer = column(rows[0], "vp.steer_adas");
+    EXPECT_NEAR(std::stod(rows.back()[steer]), 0.1 * (0.1 - 0.002 - 0.75), 1e-9);
+}
