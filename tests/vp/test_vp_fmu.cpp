@@ -114,6 +114,22 @@ TEST(VpFmu, ToolPrintsTheVariableListOfADbc)
     const auto bad = run_command(std::string(ADAS_TEST_BIN_DIR) + "/adas-vp-tool --variables " + (d / "dup.dbc").string());
     EXPECT_NE(bad.exit_code, 0);
     EXPECT_NE(bad.output.find("dup.dbc:5: signal name 'v'"), std::string::npos) << bad.output;
+    // Types by rule (1 bit → Boolean, factor 1 → Integer, else Real) unless the signal attribute FmiType says.
+    std::ofstream(d / "types.dbc") << "BU_: RBS E\nBO_ 1 a: 8 RBS\n"
+                                      " SG_ flag : 0|1@1+ (1,0) [0|1] \"\" E\n"
+                                      " SG_ count : 8|8@1- (1,0) [0|0] \"\" E\n"
+                                      " SG_ level : 16|8@1+ (0.5,0) [0|0] \"\" E\n"
+                                      " SG_ raw : 24|8@1+ (1,0) [0|0] \"\" E\n"
+                                      "BA_DEF_ SG_ \"FmiType\" STRING ;\nBA_ \"FmiType\" SG_ 1 raw \"Real\";\n";
+    const auto types = run_command(std::string(ADAS_TEST_BIN_DIR) + "/adas-vp-tool --variables " + (d / "types.dbc").string());
+    ASSERT_EQ(types.exit_code, 0) << types.output;
+    std::map<std::string, std::string> type_of;
+    const auto list = nlohmann::json::parse(types.output);
+    for (const auto& v : list["variables"]) type_of[v["name"].get<std::string>()] = v["type"].get<std::string>();
+    EXPECT_EQ(type_of["flag"], "Boolean");
+    EXPECT_EQ(type_of["count"], "Integer");
+    EXPECT_EQ(type_of["level"], "Real");
+    EXPECT_EQ(type_of["raw"], "Real");
 }
 
 TEST(VpFmu, InputsTravelAsResidualBusFramesAtTheirCycle)
