@@ -22,3 +22,5 @@ build/bin/bench_vp --out bench/results/vp.json
 build/bin/bench_can --out bench/results/can.json
 # OSEK kernel (docs/osek.md, "Measured"): kernel latencies from the periodic3 trace, wall time per simulated second; seconds.
 build/bin/bench_osek --out bench/results/osek.json
+# vp.fmu (docs/vp-residual-bus.md, "Measured"): cost of a 2 ms step with two echo vECUs, in process and through FIP; seconds.
+build/bin/bench_vp_fmu --out bench/results/vp_fmu.json

@@ -18,3 +18,6 @@ adas_add_firmware(can_arb_high SOURCES can_arb.c LIBRARIES bsp DEFINES MY_ID=0x1
 adas_add_firmware(can_arb_low SOURCES can_arb.c LIBRARIES bsp DEFINES MY_ID=0x110)
 adas_add_firmware(can_burst_tx SOURCES can_burst.c LIBRARIES bsp DEFINES SENDER=1)
 adas_add_firmware(can_burst_rx SOURCES can_burst.c LIBRARIES bsp)
+# Residual-bus echo (tests/vp/test_vp_fmu.cpp): answers vp.fmu's adas.dbc frames with a known function.
+adas_add_firmware(can_echo_lka SOURCES can_echo.c LIBRARIES bsp DEFINES ROLE_LKA=1)
+adas_add_firmware(can_echo_atc SOURCES can_echo.c LIBRARIES bsp DEFINES ROLE_ATC=1)
