@@ -2,7 +2,7 @@
 //  - simulated kernel overheads from the task trace of the periodic3 example: activation → first instruction of
 //    the activated task (the tick ISR's tail, end of interrupt, dispatch), preemption → running, termination →
 //    the next task running, the counter's tick ISR;
-//  - host speed: wall time per simulated second of periodic3 (3 tasks at 1 ms, a 2 ms ISR, 61 % idle).
+//  - host speed: wall time per simulated second of periodic3 (3 tasks at 1 ms, a CAN receive ISR every 2 ms fed by a second vECU, 61 % idle).
 // Best of --repeat runs for the wall time (the machine is shared). JSON on stdout (and --out FILE).
 #include <algorithm>
 #include <cstdio>
@@ -55,6 +55,11 @@ int main(int argc, char** argv)
         v.firmware = std::string(ADAS_FIRMWARE_DIR) + "/osek_periodic3.elf";
         v.uart.console = false;
         c.vecus.push_back(v);
+        vecu_config sender; // the CAN frame source of the receive ISR (a frame every 2 ms)
+        sender.name = "sender";
+        sender.firmware = std::string(ADAS_FIRMWARE_DIR) + "/osek_periodic3_sender.elf";
+        sender.uart.console = false;
+        c.vecus.push_back(sender);
         platform p(c);
         p.run(sim_time{std::chrono::nanoseconds(static_cast<std::int64_t>(seconds * 1e9))});
         p.finish();

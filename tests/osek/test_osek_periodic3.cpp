@@ -19,7 +19,11 @@ TEST(OsekPeriodic3, ThreeTasksAt1msFor10sWithTraceReport)
                           {{{"name", "ecu0"},
                             {"firmware", adas::vp::test::firmware("osek_periodic3").string()},
                             {"uart", (dir / "uart.log").string()},
-                            {"trace_file", (dir / "trace.csv").string()}}}}};
+                            {"trace_file", (dir / "trace.csv").string()}},
+                           {{"name", "sender"},
+                            {"firmware", adas::vp::test::firmware("osek_periodic3_sender").string()},
+                            {"uart", "none"}}}},
+                         {"can", {{{"name", "can0"}, {"bitrate", 500000}, {"trace", (dir / "can0.log").string()}}}}};
         std::ofstream(platform) << p.dump(2);
     }
     const auto run = adas::test::run_command(std::string(ADAS_TEST_BIN_DIR) + "/vp-run " + platform.string() +
@@ -27,7 +31,15 @@ TEST(OsekPeriodic3, ThreeTasksAt1msFor10sWithTraceReport)
     ASSERT_EQ(run.exit_code, 0) << run.output;
     std::ifstream uart(dir / "uart.log");
     const std::string out((std::istreambuf_iterator<char>(uart)), std::istreambuf_iterator<char>());
-    EXPECT_NE(out.find("periodic3: 9 s, 4500 frames"), std::string::npos) << out;
+    // The sender queues a frame every 2 ms from t = 2 ms; at the 9000th Slow job (t = 9.00075 s) 4500 were sent,
+    // but the last one (queued just after 9.000 s, ~150 µs on the wire) is decided at the 9.001 s quantum boundary
+    // (docs/vp-can.md, time model) and reaches the ISR only then: 4499 frames.
+    EXPECT_NE(out.find("periodic3: 9 s, 4499 frames"), std::string::npos) << out;
+    const std::string can_log = [&] {
+        std::ifstream f(dir / "can0.log");
+        return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    }();
+    EXPECT_NE(can_log.find(") can0 300#"), std::string::npos) << "the frames are on the bus";
 
     const auto names = std::filesystem::path(ADAS_FIRMWARE_DIR) / "osek" / "osek_periodic3" / "os_cfg-names.json";
     const auto rep_run = adas::test::run_command("/usr/bin/python3 " + std::string(ADAS_TEST_SOURCE_DIR) + "/scripts/task_trace.py " +

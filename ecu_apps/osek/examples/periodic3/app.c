@@ -1,6 +1,7 @@
-/* Three periodic tasks and a receive ISR (app.oil). The work is a known number of loop iterations (10
- * instructions each: 100 ns at 100 MHz) so that the trace shows known execution times; `frames` counts the ISR's
- * interrupts. Runs until the VP stops it (vp-run --time 10s). */
+/* Three periodic tasks and a CAN receive ISR (app.oil). The work is a known number of loop iterations (10
+ * instructions each: 100 ns at 100 MHz) so that the trace shows known execution times; `frames` counts the frames
+ * the ISR took from the CAN controller (sent every 2 ms by sender.c on a second vECU, platform.json). Runs until
+ * the VP stops it (vp-run --time 10s). */
 #include <stdio.h>
 
 #include "bsp/bsp.h"
@@ -22,14 +23,15 @@ static void burn_us(uint32_t us)
 void StartupHook(void)
 {
     printf("periodic3: three tasks at 1 ms, CAN receive ISR\n");
-    timer_start_periodic(2, 2000); /* stands in for CAN frames: one every 2 ms (remove with the CAN controller) */
+    if (can_init(0) != 0) ShutdownOS(E_OS_STATE); /* no CAN controller */
+    can_enable_irq(CAN_INT_RX_PENDING);
 }
 
-/* The receive ISR. With the CAN controller: read and acknowledge the frame here instead of the timer. */
+/* The receive ISR (category 2, VIC source 24): empties the receive FIFO, which acknowledges the interrupt. */
 ISR(CanRx)
 {
-    timer_clear_irq(2);
-    ++frames;
+    struct can_msg m;
+    while (can_receive(&m)) ++frames;
     burn_us(5);
 }
 
