@@ -284,22 +284,35 @@ void cpu::correct_partial_block(std::uint32_t pc)
     block_valid_ = false;
 }
 
+void cpu::drop_translations()
+{
+    for (const auto& m : host_memory_) uc_ctl_remove_cache(uc_, m.base, m.base + m.size);
+}
+
 cpu_stop cpu::run(std::uint64_t budget_end)
 {
     const auto t0 = std::chrono::steady_clock::now();
     budget_end_ = budget_end;
     stop_requested_ = false; // requests made between budgets were handled by the caller
     cpu_stop result = cpu_stop::budget;
-    uc_hook step_hook = 0;
+    std::vector<uc_hook> step_hooks;
     unsigned idle_returns = 0; // uc_emu_start calls that did nothing (a guard against spinning forever)
     if (step_pending_) {
-        // One instruction: a code hook on every address, with the translation cache flushed so that every
-        // block is retranslated with it (uc_emu_start's count would leave a slow hook installed for good).
+        // One instruction: a code hook on every address that can hold code (the memories: code cannot run from
+        // MMIO), with the cached translations of those memories dropped so that every block is retranslated with
+        // it (uc_emu_start's count would leave a slow hook installed for good). Not a full TB flush: libunicorn
+        // 2.0.1's tb_flush resets the whole 1 GiB translation buffer with a memset, 2-3 s per step.
         step_pending_ = false;
         stepping_ = true;
         step_hits_ = 0;
-        check(uc_hook_add(uc_, &step_hook, UC_HOOK_CODE, reinterpret_cast<void*>(&cpu_hooks::step), this, 1, 0), "step hook");
-        uc_ctl_flush_tlb(uc_);
+        for (const auto& m : host_memory_) {
+            uc_hook h = 0;
+            check(uc_hook_add(uc_, &h, UC_HOOK_CODE, reinterpret_cast<void*>(&cpu_hooks::step), this, m.base,
+                              m.base + m.size - 1),
+                  "step hook");
+            step_hooks.push_back(h);
+        }
+        drop_translations();
         budget_end_ = ~0ull;
     }
     for (;;) {
@@ -388,8 +401,8 @@ cpu_stop cpu::run(std::uint64_t budget_end)
     }
     if (stepping_) {
         stepping_ = false;
-        uc_hook_del(uc_, step_hook);
-        uc_ctl_flush_tlb(uc_);
+        for (uc_hook h : step_hooks) uc_hook_del(uc_, h);
+        drop_translations(); // and back to blocks without the per-instruction hook
         if (!debug_hit_) debug_hit_ = debug_event{debug_event::kind::step, pc()};
     }
     if (debug_hit_) {

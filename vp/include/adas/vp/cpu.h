@@ -171,6 +171,8 @@ public:
     const debug_event& last_debug_event() const { return debug_; }
 
 private:
+    /// Drops the cached translations of the memories (code only runs from them), so blocks are retranslated.
+    void drop_translations();
     struct mmio_region {
         cpu* self;
         std::uint64_t base;
