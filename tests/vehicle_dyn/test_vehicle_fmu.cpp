@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "support/process.h"
+#include "support/results_csv.h"
 #include "support/test_system.h"
 #include "vehicle_test_support.h"
 
@@ -85,26 +86,7 @@ std::string ssd(const std::vector<component>& comps, const std::vector<std::pair
 }
 
 /// results.csv as columns by name.
-std::map<std::string, std::vector<double>> read_csv(const std::filesystem::path& file)
-{
-    std::ifstream in(file);
-    std::string line;
-    std::getline(in, line);
-    std::vector<std::string> names;
-    {
-        std::stringstream h(line);
-        std::string n;
-        while (std::getline(h, n, ',')) names.push_back(n);
-    }
-    std::map<std::string, std::vector<double>> cols;
-    while (std::getline(in, line)) {
-        std::stringstream r(line);
-        std::string v;
-        for (std::size_t i = 0; std::getline(r, v, ','); ++i)
-            if (i < names.size()) cols[names[i]].push_back(std::strtod(v.c_str(), nullptr));
-    }
-    return cols;
-}
+std::map<std::string, std::vector<double>> read_csv(const std::filesystem::path& file) { return adas::test::read_columns(file); }
 
 adas::test::command_result run_system(const temp_dir& dir, const std::string& text, const std::string& extra = "")
 {

@@ -21,15 +21,7 @@ namespace {
 
 sim_time at(sim_duration d) { return sim_time{d}; }
 
-can_frame frame(std::uint32_t id, std::vector<std::uint8_t> data = {}, bool extended = false)
-{
-    can_frame f;
-    f.id = id;
-    f.extended = extended;
-    f.dlc = static_cast<std::uint8_t>(data.size());
-    for (std::size_t i = 0; i < data.size(); ++i) f.data[i] = data[i];
-    return f;
-}
+using adas::vp::test::frame;
 
 /// The other end of the bus: sends what the test queues, records what it receives.
 class peer_node : public can_node {

@@ -11,6 +11,7 @@
 #include "adas/core/error.h"
 #include "adas/vp/can.h"
 #include "support/temp_dir.h"
+#include "vp_test_support.h"
 
 using namespace adas;
 using namespace adas::vp;
@@ -20,15 +21,7 @@ namespace {
 
 sim_time at(sim_duration d) { return sim_time{d}; }
 
-can_frame frame(std::uint32_t id, std::vector<std::uint8_t> data = {}, bool extended = false)
-{
-    can_frame f;
-    f.id = id;
-    f.extended = extended;
-    f.dlc = static_cast<std::uint8_t>(data.size());
-    for (std::size_t i = 0; i < data.size(); ++i) f.data[i] = data[i];
-    return f;
-}
+using adas::vp::test::frame;
 
 can_frame remote(std::uint32_t id, std::uint8_t dlc, bool extended = false)
 {

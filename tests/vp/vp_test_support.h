@@ -11,12 +11,24 @@
 #include <tlm>
 #include <tlm_utils/simple_initiator_socket.h>
 
+#include "adas/vp/can.h"
 #include "adas/vp/platform.h"
 #include "../support/temp_dir.h"
 
 namespace adas::vp::test {
 
 using adas::test_support::temp_dir;
+
+/// A data frame with identifier `id` and the bytes of `data` (DLC = their count).
+inline can_frame frame(std::uint32_t id, std::vector<std::uint8_t> data = {}, bool extended = false)
+{
+    can_frame f;
+    f.id = id;
+    f.extended = extended;
+    f.dlc = static_cast<std::uint8_t>(data.size());
+    for (std::size_t i = 0; i < data.size(); ++i) f.data[i] = data[i];
+    return f;
+}
 
 /// build/firmware/<name>.elf
 inline std::filesystem::path firmware(const std::string& name) { return std::filesystem::path(ADAS_FIRMWARE_DIR) / (name + ".elf"); }
