@@ -5,6 +5,12 @@ foreach(t lka atc)
   gtest_discover_tests(test_${t} DISCOVERY_TIMEOUT 30 PROPERTIES LABELS ecu_apps)
 endforeach()
 
+# The system configurations' adas.dbc codec (ecu_apps/sc/common) against the C++ DBC reader.
+add_executable(test_sc_frames test_sc_frames.cpp)
+target_link_libraries(test_sc_frames PRIVATE sc_frames adas_vp GTest::gtest GTest::gtest_main)
+target_compile_definitions(test_sc_frames PRIVATE ADAS_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(test_sc_frames DISCOVERY_TIMEOUT 30 PROPERTIES LABELS ecu_apps)
+
 # The configurations end to end through adas-cosim (real traffic, vehicle and ADAS FMUs).
 if(TARGET adas-cosim AND TARGET vehicle_fmu AND TARGET traffic_fmu)
   add_executable(test_configurations test_configurations.cpp)

@@ -370,7 +370,8 @@ TEST(DbcAdas, HoldsTheSignalsOfTheVpRowOfTheSignalContract)
     EXPECT_EQ(from_rbs, (std::vector<std::string>{"clutch_released", "engine_rpm", "lane_d_left", "lane_d_right",
                                                   "lane_select", "lane_width", "lka_mode", "road_width",
                                                   "seg_rel_yaw", "throttle", "veh_road_angle"}));
-    EXPECT_EQ(from_ecus, (std::vector<std::string>{"adas_steer_active", "gear_cmd", "steer_adas"}));
+    EXPECT_EQ(from_ecus, (std::vector<std::string>{"adas_steer_active", "fwd_lane_select", "fwd_lka_mode", "gear_cmd",
+                                                  "steer_adas"}));
     // The ranges the signals need fit their encodings: -1 (no line) and 0.001 m steps; gear -1..6 signed.
     const auto* lane = db.find("RBS_LaneGeometry");
     ASSERT_NE(lane, nullptr);
