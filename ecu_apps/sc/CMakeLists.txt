@@ -9,3 +9,8 @@ adas_add_firmware_library(sc_frames
   SOURCES common/sc_frames.c
   INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}/common)
 set_property(GLOBAL PROPERTY ADAS_FW_INCLUDES_sc_frames ${CMAKE_CURRENT_SOURCE_DIR}/common)
+
+# SCA: LKA and ATC bare metal on one vECU; SCC: ATC on ecu1, LKA on ecu2 (platform files sca/, scc/).
+adas_add_firmware(sc_sca SOURCES sca/sca.c LIBRARIES bsp adas_apps sc_frames)
+adas_add_firmware(sc_scc_atc SOURCES scc/scc.c LIBRARIES bsp adas_apps sc_frames DEFINES ROLE_ATC=1)
+adas_add_firmware(sc_scc_lka SOURCES scc/scc.c LIBRARIES bsp adas_apps sc_frames DEFINES ROLE_LKA=1)
