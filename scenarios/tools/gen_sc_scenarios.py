@@ -22,6 +22,8 @@ NETS = {
         "tls": False,
         "stop": "15",
         "where": "the country road (main_e0, 20 m in)",
+        # A brisk start (IDM a = 3 m/s², default 1.5): the 15 s test drive reaches 4th gear (ATC: 3500 1/min up).
+        "driver": [("max_accel", "Real", "3.0")],
     },
     "city": {
         "traffic": [("sumocfg", "String", "city"), ("seed", "Integer", "42"), ("scale", "Real", "0.1"),
@@ -32,6 +34,7 @@ NETS = {
         "tls": True,
         "stop": "60",
         "where": "the city network (edge n2_5-n3_5 as scenarios/city_driver.ssd)",
+        "driver": [],
     },
 }
 
@@ -107,7 +110,7 @@ def scenario(net, sc):
     lines += component("vehicle", "vehicle", n["vehicle"])
     lines += component("driver", "driver", [("mode", "String", "model"), ("seed", "Integer", "42"),
                                             ("scenario", "String", name), ("wheelbase", "Real", "2.65"),
-                                            ("preview", "Real", "10"), ("lka_mode_default", "Integer", "1")], 5)
+                                            ("preview", "Real", "10"), ("lka_mode_default", "Integer", "1")] + n["driver"], 5)
     if adas == "adas":
         lines += component("adas", "adas", [])
     else:

@@ -17,7 +17,19 @@ if(TARGET adas-cosim AND TARGET vehicle_fmu AND TARGET traffic_fmu)
   target_link_libraries(test_configurations PRIVATE GTest::gtest GTest::gtest_main)
   target_include_directories(test_configurations PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(test_configurations PRIVATE ADAS_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    ADAS_TEST_FMU_DIR="${ADAS_FMU_DIR}" ADAS_TEST_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
-  add_dependencies(test_configurations adas-cosim adas_fmu vehicle_fmu traffic_fmu scripted_driver_fmu)
+    ADAS_TEST_FMU_DIR="${ADAS_FMU_DIR}" ADAS_TEST_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
+    ADAS_TEST_FIRMWARE_DIR="${ADAS_FIRMWARE_DIR}")
+  add_dependencies(test_configurations adas-cosim adas_fmu vehicle_fmu traffic_fmu driver_fmu)
+  if(TARGET vp_fmu)
+    add_dependencies(test_configurations vp_fmu fw_sc_sca fw_sc_scc_atc fw_sc_scc_lka)
+  endif()
   gtest_discover_tests(test_configurations DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300 LABELS ecu_apps)
+endif()
+
+# The ten generated system-configuration scenarios match their generator (docs/adas-apps.md "Scenarios").
+find_program(ADAS_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(ADAS_PYTHON3)
+  add_test(NAME sc_scenarios_up_to_date
+           COMMAND ${ADAS_PYTHON3} ${PROJECT_SOURCE_DIR}/scenarios/tools/gen_sc_scenarios.py --check)
+  set_tests_properties(sc_scenarios_up_to_date PROPERTIES LABELS ecu_apps)
 endif()

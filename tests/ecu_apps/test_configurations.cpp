@@ -2,10 +2,14 @@
 // (docs/adas-apps.md "Tests"): the same 15 s drive, starting 0.8 m right of the lane centre and 0.03 rad off the
 // road direction, must show LKA bringing the car back into the lane centre (|lateral offset| < 0.5 m once settled)
 // and ATC reaching at least 4th gear with legal shifts only (one gear at a time, at least atc_min_gear_time apart,
-// never back to neutral).
+// never back to neutral). MilAndVpAgree compares the model-in-the-loop run with the bare-metal VP runs.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iterator>
 #include <string>
 
 #include "support/process.h"
@@ -17,17 +21,50 @@ namespace {
 namespace fs = std::filesystem;
 using adas::test_support::temp_dir;
 
+/// The ADAS component of a configuration: the native FMU "adas" (MiL) or "vp".
+std::string adas_component(const std::string& name)
+{
+    return name.size() > 5 && name.substr(name.size() - 5) == "_adas" ? "adas" : "vp";
+}
+
+/// For a vp configuration (<net>_<sc>): a copy of ecu_apps/sc/<sc>/platform.json in `dir` with the firmware paths
+/// pointing at this build's firmware; returns the --param that selects it.
+std::string platform_param(const std::string& name, const temp_dir& dir)
+{
+    if (adas_component(name) != "vp") return "";
+    const auto sc = name.substr(name.rfind('_') + 1);
+    std::ifstream in(fs::path(ADAS_TEST_SOURCE_DIR) / "ecu_apps/sc" / sc / "platform.json");
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_FALSE(text.empty()) << "no platform file for " << sc;
+    const std::string from = "../../../build/firmware/", to = std::string(ADAS_TEST_FIRMWARE_DIR) + "/";
+    for (auto at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size()))
+        text.replace(at, from.size(), to);
+    const auto copy = dir.path() / (sc + "_platform.json");
+    std::ofstream(copy) << text;
+    return " --param vp.platform=" + copy.string();
+}
+
 /// Runs scenarios/<name>.ssd for 15 s with the start offset; returns the result columns.
 std::map<std::string, std::vector<double>> drive(const std::string& name, const temp_dir& dir)
 {
     const auto ssd = adas::test::scenario_for_build(fs::path(ADAS_TEST_SOURCE_DIR) / "scenarios" / (name + ".ssd"),
                                                     dir.path(), ADAS_TEST_FMU_DIR);
+    const auto out = dir.path() / ("out_" + name);
     const auto r = adas::test::run_command(
-        adas::test::cosim() + " run " + ssd.string() + " --stop 15 -q --out " + (dir.path() / "out").string() +
+        adas::test::cosim() + " run " + ssd.string() + " --stop 15 -q --out " + out.string() +
         " --param vehicle.start_edge= --param vehicle.start_x=20 --param vehicle.start_y=-2.55"
-        " --param vehicle.start_yaw=0.03");
+        " --param vehicle.start_yaw=0.03" + platform_param(name, dir));
     EXPECT_EQ(r.exit_code, 0) << r.output;
-    return adas::test::read_columns(dir.path() / "out" / "results.csv");
+    return adas::test::read_columns(out / "results.csv");
+}
+
+/// The gear command's changes: (time, new gear).
+std::vector<std::pair<double, double>> gear_changes(const std::vector<double>& t, const std::vector<double>& cmd)
+{
+    std::vector<std::pair<double, double>> c;
+    for (std::size_t i = 1; i < t.size() && i < cmd.size(); ++i)
+        if (cmd[i] != cmd[i - 1]) c.emplace_back(t[i], cmd[i]);
+    return c;
 }
 
 class Configuration : public testing::TestWithParam<std::string> {};
@@ -53,7 +90,7 @@ TEST_P(Configuration, KeepsTheLaneAndShiftsUpLegally)
     EXPECT_LT(worst, 0.5) << "lateral offset after settling";
 
     // Gears: the command sequence is legal and the vehicle follows it to at least 4th.
-    const auto& cmd = csv[GetParam() == "country_adas" ? "adas.gear_cmd" : "vp.gear_cmd"];
+    const auto& cmd = csv[adas_component(GetParam()) + ".gear_cmd"];
     const auto& gear = csv["vehicle.gear"];
     ASSERT_EQ(cmd.size(), t.size());
     double last_change = -1e9, top = 0;
@@ -72,5 +109,65 @@ TEST_P(Configuration, KeepsTheLaneAndShiftsUpLegally)
 
 INSTANTIATE_TEST_SUITE_P(Country, Configuration, testing::Values(std::string("country_adas")),
                          [](const auto& info) { return info.param; });
+// Bare metal on the VP: SCA (one vECU), SCC (two vECUs, the LKA mode through ATC_Status).
+INSTANTIATE_TEST_SUITE_P(CountryBareMetal, Configuration,
+                         testing::Values(std::string("country_sca"), std::string("country_scc")),
+                         [](const auto& info) { return info.param; });
+
+// MiL against the bare-metal VP configurations: the same C code, so the runs differ only by what the VP adds:
+//  - signal quantisation by adas.dbc (0.001 m, 0.0001 rad, 0.25 1/min): far below a centimetre;
+//  - time: the adas FMU computes its outputs from the inputs at the start of its 2 ms step, and they take effect
+//    at the step's end. On the VP the residual bus sends the inputs at the step's start t; they reach the
+//    firmware at the end of their frames (0.1..0.3 ms each at 500 kbit/s; a 2 ms cycle's 4 RBS frames plus the
+//    answers take about 1 ms of bus time), i.e. in the first 1 ms quantum; its answer frame ends before t + 2 ms
+//    and is an output at the next 2 ms step boundary. So both paths have the same one-step latency; what differs
+//    is the ATC's clock (the firmware reads the simulated time when the frame arrives, up to ~1 ms after t,
+//    constant in every cycle, so the 1 s minimum gear time is met at the same cycle or one cycle later) and, in
+//    SCC, the LKA mode, which reaches ecu2 through ATC_Status one frame later than RBS_Driver: the LKA starts
+//    steering at most one cycle later.
+// Tolerances: the lateral offset traces within 3 cm RMS and 10 cm at any time (a 2 ms shift of a trace that moves
+// at most ~0.3 m/s laterally is < 1 mm; the few cm allow for the closed loop amplifying small differences once
+// throttle/gears differ by a cycle); the same gear sequence, each change at most 3 cycles = 6 ms apart (one cycle
+// for the ATC clock offset, one for an rpm threshold crossing moved by the 0.25 1/min quantisation, one for the
+// quantum in which a frame near a boundary ends).
+TEST(MilAndVp, AgreeOnLaneOffsetAndGearChanges)
+{
+    temp_dir dir;
+    const auto mil = drive("country_adas", dir);
+    const auto mil_gears = gear_changes(mil.at("time"), mil.at("adas.gear_cmd"));
+    ASSERT_GE(mil_gears.size(), 4u) << "the MiL run shifts up to 4th";
+    for (const std::string name : {"country_sca", "country_scc"}) {
+        SCOPED_TRACE(name);
+        const auto vp = drive(name, dir);
+        const auto& t = vp.at("time");
+        ASSERT_EQ(t.size(), mil.at("time").size());
+        double sum = 0, worst = 0;
+        std::size_t n = 0;
+        for (std::size_t i = 0; i < t.size(); ++i) {
+            const double a = (mil.at("vehicle.lane_d_left")[i] - mil.at("vehicle.lane_d_right")[i]) / 2;
+            const double b = (vp.at("vehicle.lane_d_left")[i] - vp.at("vehicle.lane_d_right")[i]) / 2;
+            sum += (a - b) * (a - b);
+            worst = std::max(worst, std::fabs(a - b));
+            ++n;
+        }
+        const double rms = std::sqrt(sum / static_cast<double>(n));
+        RecordProperty(name + "_lateral_rms_m", std::to_string(rms));
+        EXPECT_LT(rms, 0.03) << "lateral offset RMS difference, m";
+        EXPECT_LT(worst, 0.10) << "largest lateral offset difference, m";
+        const auto gears = gear_changes(t, vp.at("vp.gear_cmd"));
+        ASSERT_EQ(gears.size(), mil_gears.size()) << "the same number of gear commands";
+        double shift = 0;
+        for (std::size_t k = 0; k < gears.size(); ++k) {
+            EXPECT_EQ(gears[k].second, mil_gears[k].second) << "command " << k;
+            EXPECT_LE(std::fabs(gears[k].first - mil_gears[k].first), 0.006 + 1e-9)
+                << "command " << k << " to gear " << gears[k].second << ": MiL at " << mil_gears[k].first
+                << " s, VP at " << gears[k].first << " s";
+            shift = std::max(shift, std::fabs(gears[k].first - mil_gears[k].first));
+        }
+        RecordProperty(name + "_max_gear_shift_s", std::to_string(shift));
+        std::printf("%s: lateral offset vs MiL: RMS %.4f m, max %.4f m; gear commands %zu, max time shift %.3f s\n",
+                    name.c_str(), rms, worst, gears.size(), shift);
+    }
+}
 
 } // namespace
