@@ -68,7 +68,8 @@ TEST(ResidualBus, InputsAndOutputsFollowTheTransmitter)
     EXPECT_TRUE(input.at("throttle"));
     EXPECT_FALSE(input.at("steer_adas"));
     EXPECT_FALSE(input.at("gear_cmd"));
-    EXPECT_EQ(input.size(), 14u);
+    EXPECT_FALSE(input.at("fwd_lka_mode")); // ATC_Status: between the vECUs, an output to the residual bus
+    EXPECT_EQ(input.size(), 16u);
     // Initial values: the offset clamped into the range (−1 = no line), 0 for the others.
     EXPECT_EQ(rbs.get("lane_d_left"), -1);
     EXPECT_EQ(rbs.get("steer_adas"), 0);

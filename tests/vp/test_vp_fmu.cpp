@@ -83,7 +83,7 @@ TEST(VpFmu, ModelDescriptionListsTheSignalsOfTheDbc)
             ASSERT_TRUE(vars.contains(s.name)) << s.name;
             EXPECT_EQ(vars[s.name].first, m.transmitter == "RBS" ? "input" : "output") << s.name;
         }
-    EXPECT_EQ(signals, 14u);
+    EXPECT_EQ(signals, 16u); // 14 of the signal contract + ATC_Status's two (SCC/SCD inter-vECU)
     // The types the other FMUs use for the same names (vehicle.json, the driver).
     EXPECT_EQ(vars["steer_adas"].second, "Real");
     EXPECT_EQ(vars["adas_steer_active"].second, "Boolean");
@@ -91,6 +91,7 @@ TEST(VpFmu, ModelDescriptionListsTheSignalsOfTheDbc)
     EXPECT_EQ(vars["clutch_released"].second, "Boolean");
     EXPECT_EQ(vars["lka_mode"].second, "Integer");
     EXPECT_EQ(vars["engine_rpm"].second, "Real");
+    EXPECT_EQ(vars["fwd_lka_mode"].second, "Integer");
     for (const char* p : {"platform", "quantum", "threads", "strategy", "dbc", "can_bus", "stats_file", "can_trace"})
         EXPECT_EQ(vars[p].first, "parameter") << p;
     EXPECT_EQ(vars.size(), signals + 8);
