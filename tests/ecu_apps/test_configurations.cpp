@@ -117,14 +117,13 @@ INSTANTIATE_TEST_SUITE_P(CountryBareMetal, Configuration,
 // MiL against the bare-metal VP configurations: the same C code, so the runs differ only by what the VP adds:
 //  - signal quantisation by adas.dbc (0.001 m, 0.0001 rad, 0.25 1/min): far below a centimetre;
 //  - time: the adas FMU computes its outputs from the inputs at the start of its 2 ms step, and they take effect
-//    at the step's end. On the VP the residual bus sends the inputs at the step's start t; they reach the
-//    firmware at the end of their frames (0.1..0.3 ms each at 500 kbit/s; a 2 ms cycle's 4 RBS frames plus the
-//    answers take about 1 ms of bus time), i.e. in the first 1 ms quantum; its answer frame ends before t + 2 ms
-//    and is an output at the next 2 ms step boundary. So both paths have the same one-step latency; what differs
-//    is the ATC's clock (the firmware reads the simulated time when the frame arrives, up to ~1 ms after t,
-//    constant in every cycle, so the 1 s minimum gear time is met at the same cycle or one cycle later) and, in
-//    SCC, the LKA mode, which reaches ecu2 through ATC_Status one frame later than RBS_Driver: the LKA starts
-//    steering at most one cycle later.
+//    at the step's end. On the VP the residual bus sends the inputs at the step's start t; their frames end by
+//    t + 0.74 ms (0.1..0.3 ms each at 500 kbit/s), the firmware sees them at the quantum boundary t + 1 ms, its
+//    answers end by t + 1.6 ms and are outputs at the next 2 ms step boundary. So both paths have the same one-step latency; what differs
+//    is the ATC's clock (the firmware reads the simulated time at the quantum boundary where it sees the frame,
+//    ~1 ms after t in every cycle, so the 1 s minimum gear time is met at the same cycle or one cycle later) and
+//    the LKA mode: SCA's lka_step (on 0x201) runs before 0x210 of the same cycle is read, SCC's ecu2 gets it
+//    through ATC_Status at the next quantum; both use the previous cycle's mode and start steering one cycle late.
 // Tolerances: the lateral offset traces within 3 cm RMS and 10 cm at any time (a 2 ms shift of a trace that moves
 // at most ~0.3 m/s laterally is < 1 mm; the few cm allow for the closed loop amplifying small differences once
 // throttle/gears differ by a cycle); the same gear sequence, each change at most 3 cycles = 6 ms apart (one cycle
