@@ -11,7 +11,7 @@ adas_add_firmware_library(bsp
   INCLUDES ${BSP_DIR}/include)
 
 add_subdirectory(adas)
-add_subdirectory(sc)
 add_subdirectory(tests)
 add_subdirectory(bench)
 add_subdirectory(osek)
+add_subdirectory(sc) # after osek: SCB/SCD use adas_add_osek_firmware()

@@ -8,18 +8,19 @@ target_link_libraries(adas_oil PUBLIC adas_core PRIVATE nlohmann_json::nlohmann_
 add_executable(oil-gen tools/oil_gen/oil_gen_main.cpp)
 target_link_libraries(oil-gen PRIVATE adas_oil CLI11::CLI11)
 
-set(OSEK_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+set(OSEK_DIR ${CMAKE_CURRENT_SOURCE_DIR} CACHE INTERNAL "the OSEK sources: adas_add_osek_firmware() is called from other folders")
 adas_add_firmware_library(osek
   SOURCES src/os_kernel.c src/os_switch.S
   INCLUDES include ${BSP_DIR}/include
   DEFINES OSEK_KERNEL)
 
-# adas_add_osek_firmware(name OIL file.oil SOURCES ... [DEFINES ...] [OPTIONS ...])
+# adas_add_osek_firmware(name OIL file.oil SOURCES ... [LIBRARIES ...] [DEFINES ...] [OPTIONS ...])
 #   runs oil-gen on the OIL file (→ build/firmware/osek/<name>/os_cfg.{h,c}, os_cfg-names.json), compiles the
-#   generated tables with the application and links the kernel and the BSP → build/firmware/<name>.elf.
+#   generated tables with the application and links the firmware LIBRARIES (e.g. adas_apps), the kernel and the
+#   BSP → build/firmware/<name>.elf.
 #   The names JSON path is in the target property OSEK_NAMES.
 function(adas_add_osek_firmware name)
-  cmake_parse_arguments(OS "" "OIL" "SOURCES;DEFINES;OPTIONS" ${ARGN})
+  cmake_parse_arguments(OS "" "OIL" "SOURCES;LIBRARIES;DEFINES;OPTIONS" ${ARGN})
   get_filename_component(oil ${OS_OIL} ABSOLUTE)
   set(gen ${ADAS_FIRMWARE_DIR}/osek/${name})
   add_custom_command(
@@ -34,7 +35,7 @@ function(adas_add_osek_firmware name)
     list(APPEND srcs ${abs})
   endforeach()
   set_source_files_properties(${gen}/os_cfg.c PROPERTIES GENERATED TRUE)
-  adas_add_firmware(${name} SOURCES ${srcs} ${gen}/os_cfg.c LIBRARIES osek bsp
+  adas_add_firmware(${name} SOURCES ${srcs} ${gen}/os_cfg.c LIBRARIES ${OS_LIBRARIES} osek bsp
     INCLUDES ${OSEK_DIR}/include ${gen} DEFINES ${OS_DEFINES} OPTIONS ${OS_OPTIONS})
   foreach(abs ${srcs})
     get_filename_component(base ${abs} NAME)

@@ -9,3 +9,7 @@ adas_add_firmware_library(sc_frames
   SOURCES common/sc_frames.c
   INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}/common)
 set_property(GLOBAL PROPERTY ADAS_FW_INCLUDES_sc_frames ${CMAKE_CURRENT_SOURCE_DIR}/common)
+
+# The OSEK configurations (engineer SCB): SCB one vECU, SCD two vECUs.
+add_subdirectory(scb)
+add_subdirectory(scd)
