@@ -14,7 +14,7 @@ gtest_discover_tests(test_sc_frames DISCOVERY_TIMEOUT 30 PROPERTIES LABELS ecu_a
 # The configurations end to end through adas-cosim (real traffic, vehicle and ADAS FMUs).
 if(TARGET adas-cosim AND TARGET vehicle_fmu AND TARGET traffic_fmu)
   add_executable(test_configurations test_configurations.cpp)
-  target_link_libraries(test_configurations PRIVATE GTest::gtest GTest::gtest_main)
+  target_link_libraries(test_configurations PRIVATE GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json)
   target_include_directories(test_configurations PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(test_configurations PRIVATE ADAS_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     ADAS_TEST_FMU_DIR="${ADAS_FMU_DIR}" ADAS_TEST_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
@@ -22,6 +22,7 @@ if(TARGET adas-cosim AND TARGET vehicle_fmu AND TARGET traffic_fmu)
   add_dependencies(test_configurations adas-cosim adas_fmu vehicle_fmu traffic_fmu driver_fmu)
   if(TARGET vp_fmu)
     add_dependencies(test_configurations vp_fmu fw_sc_sca fw_sc_scc_atc fw_sc_scc_lka)
+    add_dependencies(test_configurations fw_sc_scb fw_sc_scd_ecu1 fw_sc_scd_ecu2)
   endif()
   gtest_discover_tests(test_configurations DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300 LABELS ecu_apps)
 endif()

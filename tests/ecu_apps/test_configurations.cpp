@@ -12,6 +12,8 @@
 #include <iterator>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "support/process.h"
 #include "support/results_csv.h"
 #include "support/temp_dir.h"
@@ -28,7 +30,8 @@ std::string adas_component(const std::string& name)
 }
 
 /// For a vp configuration (<net>_<sc>): a copy of ecu_apps/sc/<sc>/platform.json in `dir` with the firmware paths
-/// pointing at this build's firmware; returns the --param that selects it.
+/// pointing at this build's firmware and the OSEK task traces (SCB, SCD) in `dir`; returns the --param that
+/// selects it.
 std::string platform_param(const std::string& name, const temp_dir& dir)
 {
     if (adas_component(name) != "vp") return "";
@@ -39,19 +42,22 @@ std::string platform_param(const std::string& name, const temp_dir& dir)
     const std::string from = "../../../build/firmware/", to = std::string(ADAS_TEST_FIRMWARE_DIR) + "/";
     for (auto at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size()))
         text.replace(at, from.size(), to);
+    const std::string trace_from = "../../../build/", trace_to = dir.path().string() + "/";
+    for (auto at = text.find(trace_from); at != std::string::npos; at = text.find(trace_from, at + trace_to.size()))
+        text.replace(at, trace_from.size(), trace_to);
     const auto copy = dir.path() / (sc + "_platform.json");
     std::ofstream(copy) << text;
     return " --param vp.platform=" + copy.string();
 }
 
-/// Runs scenarios/<name>.ssd for 15 s with the start offset; returns the result columns.
-std::map<std::string, std::vector<double>> drive(const std::string& name, const temp_dir& dir)
+/// Runs scenarios/<name>.ssd for `seconds` (15) with the start offset; returns the result columns.
+std::map<std::string, std::vector<double>> drive(const std::string& name, const temp_dir& dir, int seconds = 15)
 {
     const auto ssd = adas::test::scenario_for_build(fs::path(ADAS_TEST_SOURCE_DIR) / "scenarios" / (name + ".ssd"),
                                                     dir.path(), ADAS_TEST_FMU_DIR);
     const auto out = dir.path() / ("out_" + name);
     const auto r = adas::test::run_command(
-        adas::test::cosim() + " run " + ssd.string() + " --stop 15 -q --out " + out.string() +
+        adas::test::cosim() + " run " + ssd.string() + " --stop " + std::to_string(seconds) + " -q --out " + out.string() +
         " --param vehicle.start_edge= --param vehicle.start_x=20 --param vehicle.start_y=-2.55"
         " --param vehicle.start_yaw=0.03" + platform_param(name, dir));
     EXPECT_EQ(r.exit_code, 0) << r.output;
@@ -113,6 +119,49 @@ INSTANTIATE_TEST_SUITE_P(Country, Configuration, testing::Values(std::string("co
 INSTANTIATE_TEST_SUITE_P(CountryBareMetal, Configuration,
                          testing::Values(std::string("country_sca"), std::string("country_scc")),
                          [](const auto& info) { return info.param; });
+// OSEK tasks on the VP: SCB (one vECU), SCD (two vECUs, the LKA mode through ATC_Status).
+INSTANTIATE_TEST_SUITE_P(CountryOsek, Configuration,
+                         testing::Values(std::string("country_scb"), std::string("country_scd")),
+                         [](const auto& info) { return info.param; });
+
+// SCB's task execution times from its task trace (docs/adas-apps.md "SCB and SCD"): 3 s of the country drive, the
+// vECU's trace through scripts/task_trace.py. Both tasks run every 1 ms; their execution times (net of preemption
+// and ISR bodies) must be positive and far below the 1 ms period (paper: ~2 µs ATC, ~8 µs LKA).
+TEST(ScbTaskTrace, AtcAndLkaExecutionTimesFromTheTaskTrace)
+{
+    temp_dir dir;
+    const auto csv = drive("country_scb", dir, 3);
+    ASSERT_GT(csv.at("time").size(), 1400u) << "3 s at 2 ms";
+    const auto names = fs::path(ADAS_TEST_FIRMWARE_DIR) / "osek" / "sc_scb" / "os_cfg-names.json";
+    const auto report = dir.path() / "report.json";
+    const auto r = adas::test::run_command("/usr/bin/python3 " + std::string(ADAS_TEST_SOURCE_DIR) +
+                                           "/scripts/task_trace.py " + (dir.path() / "scb.trace.csv").string() +
+                                           " --names " + names.string() + " --json " + report.string());
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    std::cout << r.output;
+    std::ifstream in(report);
+    const auto rep = nlohmann::json::parse(in);
+    std::map<std::string, nlohmann::json> task;
+    for (const auto& t : rep["tasks"]) task[t["name"]] = t;
+    for (const std::string name : {"ATC", "LKA"}) {
+        ASSERT_TRUE(task.contains(name)) << r.output;
+        const auto& t = task.at(name);
+        EXPECT_GE(t["jobs"].get<int>(), 2990) << name << ": every 1 ms for 3 s";
+        EXPECT_NEAR(t["period_ns"]["mean"].get<double>(), 1e6, 1e3) << name;
+        EXPECT_GT(t["exec_ns"]["min"].get<double>(), 0) << name;
+        EXPECT_LT(t["exec_ns"]["max"].get<double>(), 100e3) << name;
+        RecordProperty(name + "_exec_mean_ns", std::to_string(t["exec_ns"]["mean"].get<double>()));
+    }
+    // ATC has the higher priority: both are activated at the same tick, ATC runs first, so LKA's response time
+    // holds ATC's job as well as its own.
+    EXPECT_GT(task.at("LKA")["response_ns"]["min"].get<double>(),
+              task.at("ATC")["exec_ns"]["min"].get<double>() + task.at("LKA")["exec_ns"]["min"].get<double>());
+    // The receive ISR ran for the residual bus's frames (four every 2 ms, possibly several per interrupt).
+    int rx_interrupts = 0;
+    for (const auto& i : rep["isrs"])
+        if (i["name"] == "CanRx") rx_interrupts = i["count"].get<int>();
+    EXPECT_GT(rx_interrupts, 1000);
+}
 
 // MiL against the bare-metal VP configurations: the same C code, so the runs differ only by what the VP adds:
 //  - signal quantisation by adas.dbc (0.001 m, 0.0001 rad, 0.25 1/min): far below a centimetre;

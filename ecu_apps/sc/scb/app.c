@@ -35,7 +35,7 @@ typedef struct {
     sc_rbs_powertrain powertrain;
     sc_atc_status status;
 } signal_buffer;
-static signal_buffer signals = {.geometry = {-1, -1, -1, -1}, .status = {LKA_KEEP_CENTRE, LKA_LANE_ONGOING}};
+static signal_buffer signals = {.geometry = {-1, -1, -1, -1}};
 
 static volatile uint32_t frames_decoded, send_busy;
 
