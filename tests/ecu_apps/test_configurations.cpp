@@ -18,6 +18,8 @@
 #include "support/results_csv.h"
 #include "support/temp_dir.h"
 
+#define REPLAY_CONFIGURATIONS {"country_sca", "country_scb", "country_scc", "country_scd"}
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -50,8 +52,9 @@ std::string platform_param(const std::string& name, const temp_dir& dir)
     return " --param vp.platform=" + copy.string();
 }
 
-/// Runs scenarios/<name>.ssd for `seconds` (15) with the start offset; returns the result columns.
-std::map<std::string, std::vector<double>> drive(const std::string& name, const temp_dir& dir, int seconds = 15)
+/// Runs scenarios/<name>.ssd for `seconds` (15) with the start offset (and `extra` options); returns the result columns.
+std::map<std::string, std::vector<double>> drive(const std::string& name, const temp_dir& dir, int seconds = 15,
+                                                 const std::string& extra = "")
 {
     const auto ssd = adas::test::scenario_for_build(fs::path(ADAS_TEST_SOURCE_DIR) / "scenarios" / (name + ".ssd"),
                                                     dir.path(), ADAS_TEST_FMU_DIR);
@@ -59,7 +62,7 @@ std::map<std::string, std::vector<double>> drive(const std::string& name, const 
     const auto r = adas::test::run_command(
         adas::test::cosim() + " run " + ssd.string() + " --stop " + std::to_string(seconds) + " -q --out " + out.string() +
         " --param vehicle.start_edge= --param vehicle.start_x=20 --param vehicle.start_y=-2.55"
-        " --param vehicle.start_yaw=0.03" + platform_param(name, dir));
+        " --param vehicle.start_yaw=0.03" + platform_param(name, dir) + extra);
     EXPECT_EQ(r.exit_code, 0) << r.output;
     return adas::test::read_columns(out / "results.csv");
 }
@@ -184,7 +187,7 @@ TEST(MilAndVp, AgreeOnLaneOffsetAndGearChanges)
     const auto mil = drive("country_adas", dir);
     const auto mil_gears = gear_changes(mil.at("time"), mil.at("adas.gear_cmd"));
     ASSERT_GE(mil_gears.size(), 4u) << "the MiL run shifts up to 4th";
-    for (const std::string name : {"country_sca", "country_scc"}) {
+    for (const std::string name : {"country_sca", "country_scb", "country_scc", "country_scd"}) {
         SCOPED_TRACE(name);
         const auto vp = drive(name, dir);
         const auto& t = vp.at("time");
@@ -215,6 +218,41 @@ TEST(MilAndVp, AgreeOnLaneOffsetAndGearChanges)
         RecordProperty(name + "_max_gear_shift_s", std::to_string(shift));
         std::printf("%s: lateral offset vs MiL: RMS %.4f m, max %.4f m; gear commands %zu, max time shift %.3f s\n",
                     name.c_str(), rms, worst, gears.size(), shift);
+    }
+}
+
+// Issue 9's replay across configurations: a drive recorded with the model in the loop (country_adas) replays
+// under every VP configuration with the driver's outputs bit-identical (the replayed driver ignores its inputs),
+// so the runs differ only by the ADAS implementation; the test prints where the ADAS outputs differ.
+TEST(ReplayedDrive, SameDriverUnderEveryConfiguration)
+{
+    temp_dir dir;
+    const auto log = dir.path() / "drive.log";
+    const auto mil = drive("country_adas", dir, 15, " --record-drive " + log.string());
+    ASSERT_TRUE(fs::exists(log));
+    const char* driver_outputs[] = {"driver.throttle", "driver.brake", "driver.steer_driver", "driver.lka_mode",
+                                    "driver.lane_select"};
+    for (const std::string name : REPLAY_CONFIGURATIONS) {
+        SCOPED_TRACE(name);
+        const auto vp = drive(name, dir, 15, " --replay " + log.string());
+        for (const char* c : driver_outputs) {
+            ASSERT_TRUE(vp.count(c) && mil.count(c)) << c;
+            EXPECT_EQ(vp.at(c), mil.at(c)) << c << " replayed exactly";
+        }
+        // Where the ADAS differs: the first time and the largest difference of the steering and gear commands.
+        const auto& t = vp.at("time");
+        double first = -1, worst_steer = 0;
+        for (std::size_t i = 0; i < t.size(); ++i) {
+            const double d = std::fabs(vp.at("vp.steer_adas")[i] - mil.at("adas.steer_adas")[i]);
+            if (d > 0 && first < 0) first = t[i];
+            worst_steer = std::max(worst_steer, d);
+        }
+        const auto g_vp = gear_changes(t, vp.at("vp.gear_cmd")), g_mil = gear_changes(t, mil.at("adas.gear_cmd"));
+        EXPECT_LT(worst_steer, 0.05) << "the same algorithm: steering commands stay close";
+        EXPECT_EQ(g_vp.size(), g_mil.size()) << "the same gear sequence";
+        std::printf("%s vs MiL under the same replayed driver: steer_adas first differs at %.3f s, by at most %.5f rad; "
+                    "gear commands %zu vs %zu\n",
+                    name.c_str(), first, worst_steer, g_vp.size(), g_mil.size());
     }
 }
 
