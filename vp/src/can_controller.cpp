@@ -179,13 +179,20 @@ void can_controller::abort(mb_model& m, unsigned index)
     m.regs->status.value = mb_aborted;
 }
 
+// Both are called at every boundary; when there is nothing they only read, so the SystemC thread does not write
+// into the vECU's cache lines (a cross-core transfer for the vECU's thread in the next quantum).
 std::vector<can_tx_request> can_controller::take_tx_requests()
 {
+    if (outgoing_.empty()) return {};
     for (const auto& r : outgoing_) mb_[r.tag].state = mb_state::submitted;
     return std::exchange(outgoing_, {});
 }
 
-std::vector<std::uint32_t> can_controller::take_tx_aborts() { return std::exchange(aborts_, {}); }
+std::vector<std::uint32_t> can_controller::take_tx_aborts()
+{
+    if (aborts_.empty()) return {};
+    return std::exchange(aborts_, {});
+}
 
 void can_controller::transmitted(std::uint32_t tag, sim_time at)
 {
