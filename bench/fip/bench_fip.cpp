@@ -29,6 +29,7 @@
 #include "adas/fmi/fmu_instance.h"
 #include "adas/master/execution.h"
 #include "adas/ssp/system_structure.h"
+#include "../support/latency.h"
 #include "support/test_system.h"
 
 using namespace adas;
@@ -44,15 +45,7 @@ struct placement {
 };
 
 /// Pins the calling thread to `cpu`; -1 lets it run anywhere again.
-void pin_self(int cpu)
-{
-    cpu_set_t set;
-    CPU_ZERO(&set);
-    if (cpu >= 0) CPU_SET(cpu, &set);
-    else
-        for (unsigned c = 0; c < std::max(1u, std::thread::hardware_concurrency()); ++c) CPU_SET(c, &set);
-    sched_setaffinity(0, sizeof set, &set);
-}
+using adas::bench::pin_self;
 
 /// The master's thread goes to CPU 0 once the helper threads exist (the adapter's collector or readers, the
 /// master's worker pool): they would inherit the pinning and share one core with it, which no real run does.
@@ -68,22 +61,8 @@ void apply(const placement& p)
 
 void set_env(const char* name, const std::string& value) { ::setenv(name, value.c_str(), 1); }
 
-struct stats {
-    double mean_us = 0, median_us = 0, p99_us = 0;
-};
-
-stats summarise(std::vector<double>& us)
-{
-    stats s;
-    if (us.empty()) return s;
-    std::sort(us.begin(), us.end());
-    double sum = 0;
-    for (double x : us) sum += x;
-    s.mean_us = sum / static_cast<double>(us.size());
-    s.median_us = us[us.size() / 2];
-    s.p99_us = us[std::min(us.size() - 1, us.size() * 99 / 100)];
-    return s;
-}
+using adas::bench::stats;
+using adas::bench::summarise;
 
 fmi2ValueReference vr_of(const fmi::fmu_instance& f, const char* name) { return f.description().find(name)->vr; }
 

@@ -23,6 +23,7 @@
 #include "adas/vp/dbc.h"
 #include "adas/vp/platform.h"
 #include "adas/vp/residual_bus.h"
+#include "../support/latency.h"
 #include "support/test_system.h"
 
 using namespace adas;
@@ -30,32 +31,10 @@ using wall = std::chrono::steady_clock;
 
 namespace {
 
-void pin_self(int cpu)
-{
-    cpu_set_t set;
-    CPU_ZERO(&set);
-    if (cpu >= 0) CPU_SET(cpu, &set);
-    else
-        for (unsigned c = 0; c < std::max(1u, std::thread::hardware_concurrency()); ++c) CPU_SET(c, &set);
-    sched_setaffinity(0, sizeof set, &set);
-}
+using adas::bench::pin_self;
 
-struct stats {
-    double mean_us = 0, median_us = 0, p99_us = 0;
-};
-
-stats summarise(std::vector<double> us)
-{
-    stats s;
-    if (us.empty()) return s;
-    std::sort(us.begin(), us.end());
-    double sum = 0;
-    for (double u : us) sum += u;
-    s.mean_us = sum / static_cast<double>(us.size());
-    s.median_us = us[us.size() / 2];
-    s.p99_us = us[std::min(us.size() - 1, us.size() * 99 / 100)];
-    return s;
-}
+using adas::bench::stats;
+using adas::bench::summarise;
 
 std::filesystem::path write_platform(const test::temp_dir& dir)
 {
