@@ -20,13 +20,8 @@ vt::vecu_result run_os(const std::string& test, sim_duration quantum = 100us)
     return vt::run_platform(vt::config_of({"osek_" + test}, quantum)).at(0);
 }
 
-void expect_passed(const vt::vecu_result& r, const std::string& name)
-{
-    EXPECT_EQ(r.state, vecu_state::exited) << r.fault;
-    EXPECT_EQ(r.exit_code, 0u) << r.uart;
-    EXPECT_NE(r.uart.find(name + ": passed"), std::string::npos) << r.uart;
-    EXPECT_EQ(r.uart.find("WRONG"), std::string::npos) << r.uart;
-}
+/// An OSEK test application ends with "<name>: passed".
+void expect_os_test_passed(const vt::vecu_result& r, const std::string& name) { vt::expect_passed(r, name + ": passed"); }
 
 constexpr std::uint32_t kind_of(std::uint32_t v) { return v >> 24; }
 constexpr std::uint32_t id_of(std::uint32_t v) { return v & 0xFFFFFFu; }
@@ -42,28 +37,28 @@ nlohmann::json names_of(const std::string& test)
 TEST(OsekFirmware, HigherPriorityPreemptsAtOnceAndActivationsQueue)
 {
     const auto r = run_os("preempt");
-    expect_passed(r, "preempt");
+    expect_os_test_passed(r, "preempt");
     EXPECT_NE(r.uart.find("log L1 M1 H M2 L2 L3 X1 X2 X3"), std::string::npos) << r.uart;
 }
 
 TEST(OsekFirmware, NonPreemptiveTaskRunsUntilScheduleAndChainTaskFollows)
 {
     const auto r = run_os("nonpreempt");
-    expect_passed(r, "nonpreempt");
+    expect_os_test_passed(r, "nonpreempt");
     EXPECT_NE(r.uart.find("log N1 N2 H M N3 N4 A B1 B2 B3"), std::string::npos) << r.uart;
 }
 
 TEST(OsekFirmware, EventsReleaseWaitingTasks)
 {
     const auto r = run_os("events");
-    expect_passed(r, "events");
+    expect_os_test_passed(r, "events");
     EXPECT_NE(r.uart.find("log W1 S1 W2 S2 W3 S3 W4"), std::string::npos) << r.uart;
 }
 
 TEST(OsekFirmware, PriorityCeilingPreventsPriorityInversion)
 {
     const auto r = run_os("resource");
-    expect_passed(r, "resource");
+    expect_os_test_passed(r, "resource");
     // Mid (between Low and High) never runs while Low holds High's resource: High comes first after the release.
     EXPECT_NE(r.uart.find("log L1 L2 H M L3 L4 H L5 H L6 M"), std::string::npos) << r.uart;
 }
@@ -71,7 +66,7 @@ TEST(OsekFirmware, PriorityCeilingPreventsPriorityInversion)
 TEST(OsekFirmware, AlarmsExpireAtTheirPeriodsInSimulatedTime)
 {
     const auto r = run_os("alarms");
-    expect_passed(r, "alarms");
+    expect_os_test_passed(r, "alarms");
     // From the trace: TickAlarm activates Tick every 1 ms of simulated time, exactly (the SP804 reloads
     // periodically and the activation is traced inside the counter's ISR at a fixed point).
     const auto names = names_of("alarms");
@@ -94,7 +89,7 @@ TEST(OsekFirmware, AlarmsExpireAtTheirPeriodsInSimulatedTime)
 TEST(OsekFirmware, Isr2NestByPriorityAndTasksRunAfterTheOutermostIsr)
 {
     const auto r = run_os("isr_nesting");
-    expect_passed(r, "isr_nesting");
+    expect_os_test_passed(r, "isr_nesting");
     EXPECT_NE(r.uart.find("log Lin Hin Hout M Lout T | C1 S S M R A C1 D M"), std::string::npos) << r.uart;
     // The trace shows the nesting: enter TimerLow, enter SoftHigh, leave it, enter/leave SoftMid, leave TimerLow.
     const auto names = names_of("isr_nesting");
@@ -119,7 +114,7 @@ TEST(OsekFirmware, Isr2NestByPriorityAndTasksRunAfterTheOutermostIsr)
 TEST(OsekFirmware, ErrorHookSeesTheStatusServiceAndParameters)
 {
     const auto r = run_os("errors");
-    expect_passed(r, "errors");
+    expect_os_test_passed(r, "errors");
     for (const char* line : {"E_OS_ID ActivateTask id=1 param=42 ok", "E_OS_LIMIT ActivateTask id=1 param=0 ok",
                              "E_OS_ACCESS GetResource id=7 param=2 ok", "E_OS_NOFUNC ReleaseResource id=8 param=1 ok",
                              "E_OS_RESOURCE Schedule id=4", "E_OS_ACCESS WaitEvent id=12", "E_OS_STATE SetEvent id=9 param=2 ok",
@@ -144,7 +139,7 @@ TEST(OsekFirmware, TaskTraceGivesTheKnownExecutionTimes)
     auto c = vt::config_of({"osek_trace_known"}, 1ms);
     c.vecus[0].trace_file = dir / "trace.csv";
     const auto r = vt::run_platform(c).at(0);
-    expect_passed(r, "trace_known");
+    expect_os_test_passed(r, "trace_known");
     const auto names = std::filesystem::path(ADAS_FIRMWARE_DIR) / "osek" / "osek_trace_known" / "os_cfg-names.json";
     const auto res = adas::test::run_command("/usr/bin/python3 " + std::string(ADAS_TEST_SOURCE_DIR) + "/scripts/task_trace.py " +
                                              (dir / "trace.csv").string() + " --names " + names.string() + " --json " +
@@ -181,7 +176,7 @@ TEST(OsekFirmware, ScheduleAndTraceDoNotDependOnTheQuantum)
     for (const char* fw : {"isr_nesting", "alarms"}) {
         const auto a = run_os(fw, 13us);
         const auto b = run_os(fw, 2ms);
-        expect_passed(a, fw);
+        expect_os_test_passed(a, fw);
         EXPECT_EQ(a.uart, b.uart) << fw;
         EXPECT_EQ(a.instructions, b.instructions) << fw;
         ASSERT_EQ(a.trace.size(), b.trace.size()) << fw;

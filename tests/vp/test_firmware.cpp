@@ -15,13 +15,7 @@ test::vecu_result run_one(const std::string& fw, sim_duration quantum = 1ms)
     auto r = test::run_platform(test::config_of({fw}, quantum));
     return r.at(0);
 }
-void expect_passed(const test::vecu_result& r, const std::string& summary)
-{
-    EXPECT_EQ(r.state, vecu_state::exited) << r.fault;
-    EXPECT_EQ(r.exit_code, 0u) << r.uart;
-    EXPECT_NE(r.uart.find(summary), std::string::npos) << r.uart;
-    EXPECT_EQ(r.uart.find("WRONG"), std::string::npos) << r.uart;
-}
+using test::expect_passed;
 } // namespace
 
 TEST(Firmware, IntegerArithmetic)

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include <gtest/gtest.h>
 #include <systemc>
 #include <tlm>
 #include <tlm_utils/simple_initiator_socket.h>
@@ -75,6 +76,15 @@ inline std::vector<vecu_result> run_platform(const platform_config& c, sim_time 
                        v->trace_history(), v->fault_message()});
     }
     return out;
+}
+
+/// The firmware ran to its end: exited with 0, printed `summary` and no "WRONG" line.
+inline void expect_passed(const vecu_result& r, const std::string& summary)
+{
+    EXPECT_EQ(r.state, vecu_state::exited) << r.fault;
+    EXPECT_EQ(r.exit_code, 0u) << r.uart;
+    EXPECT_NE(r.uart.find(summary), std::string::npos) << r.uart;
+    EXPECT_EQ(r.uart.find("WRONG"), std::string::npos) << r.uart;
 }
 
 /// A TLM initiator that drives a target through b_transport at explicit simulated times.
