@@ -18,8 +18,6 @@
 #include "support/results_csv.h"
 #include "support/temp_dir.h"
 
-#define REPLAY_CONFIGURATIONS {"country_sca", "country_scb", "country_scc", "country_scd"}
-
 namespace {
 
 namespace fs = std::filesystem;
@@ -232,7 +230,7 @@ TEST(ReplayedDrive, SameDriverUnderEveryConfiguration)
     ASSERT_TRUE(fs::exists(log));
     const char* driver_outputs[] = {"driver.throttle", "driver.brake", "driver.steer_driver", "driver.lka_mode",
                                     "driver.lane_select"};
-    for (const std::string name : REPLAY_CONFIGURATIONS) {
+    for (const std::string name : {"country_sca", "country_scb", "country_scc", "country_scd"}) {
         SCOPED_TRACE(name);
         const auto vp = drive(name, dir, 15, " --replay " + log.string());
         for (const char* c : driver_outputs) {
