@@ -24,5 +24,5 @@ add_library(adas_master STATIC
   src/drive_component.cpp)
 target_link_libraries(adas_master PUBLIC adas_fmi adas_ssp Threads::Threads PRIVATE nlohmann_json::nlohmann_json)
 
-add_executable(adas-cosim cli/main.cpp)
+add_executable(adas-cosim cli/main.cpp cli/sweep.cpp cli/child_process.cpp)
 target_link_libraries(adas-cosim PRIVATE adas_master CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -19,6 +19,8 @@ packages=(
   libsystemc-dev libunicorn-dev gcc-arm-none-eabi libnewlib-arm-none-eabi gdb-multiarch qemu-system-arm
   # CAN traces: log2asc/canplayer read the candump files of the CAN bus (tests)
   can-utils
+  # adas-cosim sweep --emit-jobs: the job list runs under GNU parallel (test_sweep runs it locally)
+  parallel
 )
 
 missing=()

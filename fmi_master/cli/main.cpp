@@ -19,6 +19,7 @@
 #include "adas/master/run_summary.h"
 #include "adas/ssp/system_structure.h"
 #include "progress_bar.h"
+#include "sweep.h"
 
 namespace fs = std::filesystem;
 
@@ -160,9 +161,13 @@ int main(int argc, char** argv)
     auto* inspect = app.add_subcommand("inspect", "Print an FMU's model description and variables");
     inspect->add_option("fmu", fmu_path, "A .fmu file or an unpacked FMU directory")->required()->check(CLI::ExistingPath);
 
+    adas::cli::sweep_args sa;
+    auto* sweep = adas::cli::add_sweep_command(app, sa);
+
     CLI11_PARSE(app, argc, argv);
     try {
         if (*run) return run_command(ra);
+        if (*sweep) return adas::cli::sweep_command(sa);
         if (*inspect) return inspect_command(fmu_path);
     } catch (const std::exception& e) {
         std::cerr << "adas-cosim: error: " << e.what() << "\n";
