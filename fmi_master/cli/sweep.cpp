@@ -4,8 +4,10 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -68,7 +70,7 @@ constexpr named_weather weathers[] = {
 };
 
 /// The files a run leaves that the summary reads; removed before a run so that nothing stale is merged.
-constexpr const char* run_files[] = {"exit_code", "summary.json", "results.csv", "run.log"};
+constexpr const char* run_files[] = {"exit_code", "summary.json", "results.csv", "run.log", "vp_stats.json"};
 
 std::vector<std::string> split(const std::string& s, char sep)
 {
@@ -270,6 +272,7 @@ std::vector<run_plan> plan_runs(const sweep_args& a, const fs::path& scenario, c
 {
     scenario_set set;
     const auto axes = build_axes(a, scenario, set);
+    const bool vp = set.all_have("vp");
     const auto exe = self_executable();
     std::vector<run_plan> runs;
     std::vector<std::size_t> at(axes.size(), 0);
@@ -292,6 +295,8 @@ std::vector<run_plan> plan_runs(const sweep_args& a, const fs::path& scenario, c
             throw error("two runs would both be named " + r.name + " (values that differ only in characters a directory "
                         "name cannot have); make the values distinct");
         r.dir = out / r.name;
+        // A virtual platform's statistics (MIPS, CAN load) into the run's own directory; an explicit --param wins.
+        if (vp) params.insert(params.begin(), "vp.stats_file=" + (r.dir / "vp_stats.json").string());
         r.argv = {exe.string(), "run", r.scenario.string(), "--out", r.dir.string(), "-q"};
         if (!a.stop.empty()) r.argv.insert(r.argv.end(), {"--stop", a.stop});
         if (!a.step.empty()) r.argv.insert(r.argv.end(), {"--step", a.step});
@@ -346,7 +351,7 @@ struct run_row {
 /// Columns after the varied values; the metric ones appear only when some run has them.
 const std::vector<std::string> fixed_columns{"status", "exit_code", "steps", "simulated_s", "wall_s", "real_time_factor"};
 const std::vector<std::string> metric_columns{"final_speed_mps", "mean_speed_mps", "min_leader_gap_m",
-                                              "max_abs_lane_offset_m", "collisions", "teleports"};
+                                              "max_abs_lane_offset_m", "collisions", "teleports", "vp_mips", "can_load"};
 
 /// Metrics of the ego from results.csv: speed (vehicle.speed), leader gap (traffic.leader_gap, -1 = none) and the
 /// lateral offset from the lane centre ((lane_d_left − lane_d_right) / 2 while both lines are seen).
@@ -447,6 +452,16 @@ run_row load_run(const fs::path& dir)
         if (s.value("status", "") == "error") r.error = s.value("error", "");
     }
     csv_metrics(dir / "results.csv", r.cells);
+    if (std::ifstream in(dir / "vp_stats.json"); in) {
+        try {
+            const auto v = nlohmann::json::parse(in);
+            double mips = 0;
+            for (const auto& e : v.value("vecus", nlohmann::json::array())) mips += e.value("mips", 0.0);
+            r.cells["vp_mips"] = number(mips, "%.4g");
+            if (v.contains("can") && v["can"].contains("load")) r.cells["can_load"] = number(v["can"]["load"].get<double>(), "%.3g");
+        } catch (const std::exception&) {
+        }
+    }
     if (r.status != "ok" && r.error.empty()) {
         r.error = last_line(dir / "run.log");
         const std::string prefix = "adas-cosim: error: ";

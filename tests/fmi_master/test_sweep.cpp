@@ -82,6 +82,16 @@ nlohmann::json read_json(const fs::path& file)
 
 } // namespace
 
+TEST(Sweep, HelpListsTheOptions)
+{
+    auto r = run_command(cosim() + " sweep --help");
+    EXPECT_EQ(r.exit_code, 0);
+    for (const char* o : {"--vary", "--seeds", "--weather", "--sc", "--quantum", "--jobs", "--emit-jobs", "--summarize",
+                          "--dry-run", "--stop", "--param"})
+        EXPECT_NE(r.output.find(o), std::string::npos) << o << "\n" << r.output;
+    EXPECT_NE(run_command(cosim() + " --help").output.find("sweep"), std::string::npos);
+}
+
 TEST(Sweep, ThreeByTwoValuesWithTwoJobsGiveSixRunsAndTheirSummary)
 {
     temp_dir d;
@@ -205,13 +215,16 @@ TEST(Sweep, DryRunPrintsTheRunsAndRunsNothing)
 TEST(Sweep, ShortcutsSetTheirParametersOnTheSiblingScenarios)
 {
     const std::string city = std::string(ADAS_TEST_SOURCE_DIR) + "/scenarios/city_scd.ssd";
+    temp_dir d;
+    const auto out = d / "out";
     auto r = run_command(cosim() + " sweep " + city + " --seeds 1,2,3 --sc sca,scd --weather rain --quantum 100us,1ms "
-                         "--dry-run");
+                         "--dry-run --out " + out.string());
     ASSERT_EQ(r.exit_code, 0) << r.output;
     EXPECT_NE(r.output.find("12 runs"), std::string::npos) << r.output;
-    for (const char* s : {"city_sca-seed1-rain-q100us", "city_scd-seed3-rain-q1ms", "/scenarios/city_sca.ssd --out",
-                          "--param traffic.seed=3 --param driver.seed=3", "vehicle.precipitation=10",
-                          "vehicle.surface_friction=1", "vp.quantum=0.0001\n", "vp.quantum=0.001\n"})
+    for (const auto& s : std::vector<std::string>{"city_sca-seed1-rain-q100us", "city_scd-seed3-rain-q1ms",
+                          "/scenarios/city_sca.ssd --out", "--param traffic.seed=3 --param driver.seed=3", "vehicle.precipitation=10",
+                          "vehicle.surface_friction=1", "vp.quantum=0.0001\n", "vp.quantum=0.001\n",
+                          "--param vp.stats_file=" + (out / "city_scd-seed2-rain-q1ms" / "vp_stats.json").string() + " "})
         EXPECT_NE(r.output.find(s), std::string::npos) << s << "\n" << r.output;
 }
 
