@@ -24,5 +24,19 @@ add_library(adas_master STATIC
   src/drive_component.cpp)
 target_link_libraries(adas_master PUBLIC adas_fmi adas_ssp Threads::Threads PRIVATE nlohmann_json::nlohmann_json)
 
-add_executable(adas-cosim cli/main.cpp)
+add_executable(adas-cosim cli/main.cpp cli/report.cpp)
 target_link_libraries(adas-cosim PRIVATE adas_master CLI11::CLI11 nlohmann_json::nlohmann_json)
+# `adas-cosim report` runs scripts/report.py (and the scripts it imports): copied to build/share/adas-cosim/, where
+# it looks first; the source tree is the fallback.
+target_compile_definitions(adas-cosim PRIVATE ADAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set(report_scripts)
+foreach(script report.py plot_results.py task_trace.py)
+  set(copy ${PROJECT_BINARY_DIR}/share/adas-cosim/${script})
+  add_custom_command(OUTPUT ${copy}
+    COMMAND ${CMAKE_COMMAND} -E copy ${PROJECT_SOURCE_DIR}/scripts/${script} ${copy}
+    DEPENDS ${PROJECT_SOURCE_DIR}/scripts/${script}
+    COMMENT "share/adas-cosim/${script}")
+  list(APPEND report_scripts ${copy})
+endforeach()
+add_custom_target(adas_report_scripts DEPENDS ${report_scripts})
+add_dependencies(adas-cosim adas_report_scripts)

@@ -5,7 +5,8 @@ if [ "${1:-}" = "--help" ] || [ "${1:-}" = "-h" ]; then
   echo "usage: scripts/demo.sh [SCENARIO.ssd]"
   echo "The main job: setup, build, run the default scenario (scenarios/city_scd.ssd: 60 s in the city with SUMO"
   echo "traffic, the ODE car, the driver model, LKA and ATC as OSEK tasks on two vECUs over CAN) or SCENARIO.ssd"
-  echo "into results/<run>/: results.csv, summary.json, drive.log, plot.png, and for vp scenarios can0.log (candump)"
+  echo "into results/<run>/: results.csv, summary.json, drive.log, the report's PNGs (lane_position, lka_steer,"
+  echo "engine_speed, gear, clutch, tasks, plot) with report.md, and for vp scenarios can0.log (candump), vp_stats.json"
   echo "and the vECUs' task traces with their timing reports."
   exit 0
 fi
@@ -25,7 +26,8 @@ if grep -q 'build/fmus/vp.fmu' "$scenario"; then
   args+=(--param "vp.can_trace=$out/can0.log" --param "vp.stats_file=$out/vp_stats.json")
 fi
 build/bin/adas-cosim run "$scenario" "${args[@]}"
-# OSEK task traces: the platform files of the configurations write them to build/<sc>_<ecu>.trace.csv.
+# OSEK task traces: the platform files of the configurations write them to build/<sc>_<ecu>.trace.csv; with each
+# its task and ISR names (oil-gen's os_cfg-names.json) and its timing report.
 if [ "$uses_vp" = 1 ]; then
   sc=${run##*_}
   for trace in build/"$sc"_*.trace.csv build/"$sc".trace.csv; do
@@ -34,20 +36,12 @@ if [ "$uses_vp" = 1 ]; then
     cp "$trace" "$out/"
     names=build/firmware/osek/sc_$ecu/os_cfg-names.json
     [ -f "$names" ] || continue
+    cp "$names" "$out/$ecu.names.json"
     /usr/bin/python3 scripts/task_trace.py "$out/$ecu.trace.csv" --names "$names" --json "$out/$ecu.tasks.json" \
       > "$out/$ecu.tasks.txt"
   done
 fi
-# Debian's python3 (with python3-matplotlib), not whatever python3 is first on PATH.
-if [ "$uses_vp" = 1 ]; then
-  /usr/bin/python3 scripts/plot_results.py "$out" --columns vehicle.speed vehicle.engine_rpm vehicle.gear vp.gear_cmd \
-    vehicle.clutch_released vehicle.lane_d_left vehicle.lane_d_right vp.steer_adas vp.adas_steer_active \
-    driver.throttle traffic.leader_gap traffic.tls_state
-elif [ "$scenario" = scenarios/vehicle_country.ssd ]; then
-  /usr/bin/python3 scripts/plot_results.py "$out" --columns vehicle.speed vehicle.engine_rpm vehicle.gear \
-    vehicle.lane_d_left vehicle.lane_d_right vehicle.veh_road_angle driver.steer_driver traffic.leader_gap traffic.vehicles
-else
-  /usr/bin/python3 scripts/plot_results.py "$out"
-fi
+# The paper-style figures, report.md and the overview plot.png (docs/report.md).
+build/bin/adas-cosim report "$out"
 echo "demo: results in $out/:"
 ls "$out"

@@ -135,6 +135,46 @@ def analyse(records, task_names=None, isr_names=None):
     }
 
 
+def segments(records, start=None, end=None):
+    """Who had the CPU when, by the rule analyse() uses: a list of (from_ns, to_ns, what, id), what = "task",
+    "isr" or "idle", merged where the owner stays the same and clipped to [start, end) when given."""
+    out = []
+    running = None
+    isr_stack = []
+    last = None
+    for t, value in records:
+        kind, ident = value >> 24, value & 0xFFFFFF
+        if kind < RUN or kind > RELEASE:
+            continue
+        if last is not None and t > last:
+            owner = ("isr", isr_stack[-1]) if isr_stack else ("task", running) if running is not None else ("idle", None)
+            a, b = last if start is None else max(last, start), t if end is None else min(t, end)
+            if a < b:
+                if out and out[-1][1] == a and out[-1][2:] == owner:
+                    out[-1] = (out[-1][0], b) + owner
+                else:
+                    out.append((a, b) + owner)
+        if end is not None and t >= end:
+            break
+        last = t
+        if kind == RUN:
+            running = ident
+        elif kind in (PREEMPT, WAIT, TERMINATE):
+            running = None
+        elif kind == ISR_ENTER:
+            isr_stack.append(ident)
+        elif kind == ISR_EXIT and isr_stack and isr_stack[-1] == ident:
+            isr_stack.pop()
+    return out
+
+
+def load_names(path):
+    """Task and ISR names by id from oil-gen's os_cfg-names.json: (task_names, isr_names)."""
+    with open(path) as f:
+        n = json.load(f)
+    return ({t["id"]: t["name"] for t in n.get("tasks", [])}, {i["id"]: i["name"] for i in n.get("isrs", [])})
+
+
 def read_trace(path):
     records = []
     with open(path, newline="") as f:
@@ -174,12 +214,7 @@ def main():
     ap.add_argument("--names", help="os_cfg-names.json written by oil-gen (task and ISR names)")
     ap.add_argument("--json", help="also write the report as JSON to this file")
     args = ap.parse_args()
-    task_names, isr_names = {}, {}
-    if args.names:
-        with open(args.names) as f:
-            n = json.load(f)
-        task_names = {t["id"]: t["name"] for t in n.get("tasks", [])}
-        isr_names = {i["id"]: i["name"] for i in n.get("isrs", [])}
+    task_names, isr_names = load_names(args.names) if args.names else ({}, {})
     try:
         records = read_trace(args.trace)
     except (OSError, ValueError, IndexError) as e:

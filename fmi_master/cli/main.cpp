@@ -19,6 +19,7 @@
 #include "adas/master/run_summary.h"
 #include "adas/ssp/system_structure.h"
 #include "progress_bar.h"
+#include "report.h"
 
 namespace fs = std::filesystem;
 
@@ -160,10 +161,14 @@ int main(int argc, char** argv)
     auto* inspect = app.add_subcommand("inspect", "Print an FMU's model description and variables");
     inspect->add_option("fmu", fmu_path, "A .fmu file or an unpacked FMU directory")->required()->check(CLI::ExistingPath);
 
+    adas::cli::report_args rp;
+    auto* report = adas::cli::add_report_command(app, rp);
+
     CLI11_PARSE(app, argc, argv);
     try {
         if (*run) return run_command(ra);
         if (*inspect) return inspect_command(fmu_path);
+        if (*report) return adas::cli::report_command(rp);
     } catch (const std::exception& e) {
         std::cerr << "adas-cosim: error: " << e.what() << "\n";
         return g_cancel.load() ? 130 : 1;

@@ -54,4 +54,23 @@ inline std::filesystem::path scenario_for_build(const std::filesystem::path& sou
     return out;
 }
 
+/// Copies ecu_apps/sc/<sc>/platform.json of the source tree `source_dir` into `dir` with the firmware paths pointing
+/// at `firmware_dir` (this build's firmware) and the OSEK task traces (SCB, SCD) written into `dir`; returns the
+/// copy's path (for --param vp.platform=...).
+inline std::filesystem::path platform_for_build(const std::string& sc, const std::filesystem::path& dir,
+                                                const std::string& source_dir, const std::string& firmware_dir)
+{
+    std::string text = read_text(std::filesystem::path(source_dir) / "ecu_apps/sc" / sc / "platform.json");
+    if (text.empty()) return {};
+    auto replace_all = [&text](const std::string& from, const std::string& to) {
+        for (auto at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size()))
+            text.replace(at, from.size(), to);
+    };
+    replace_all("../../../build/firmware/", firmware_dir + "/");
+    replace_all("../../../build/", dir.string() + "/");
+    const auto copy = dir / (sc + "_platform.json");
+    std::ofstream(copy) << text;
+    return copy;
+}
+
 } // namespace adas::test
