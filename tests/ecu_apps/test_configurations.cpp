@@ -36,17 +36,8 @@ std::string platform_param(const std::string& name, const temp_dir& dir)
 {
     if (adas_component(name) != "vp") return "";
     const auto sc = name.substr(name.rfind('_') + 1);
-    std::ifstream in(fs::path(ADAS_TEST_SOURCE_DIR) / "ecu_apps/sc" / sc / "platform.json");
-    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    EXPECT_FALSE(text.empty()) << "no platform file for " << sc;
-    const std::string from = "../../../build/firmware/", to = std::string(ADAS_TEST_FIRMWARE_DIR) + "/";
-    for (auto at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size()))
-        text.replace(at, from.size(), to);
-    const std::string trace_from = "../../../build/", trace_to = dir.path().string() + "/";
-    for (auto at = text.find(trace_from); at != std::string::npos; at = text.find(trace_from, at + trace_to.size()))
-        text.replace(at, trace_from.size(), trace_to);
-    const auto copy = dir.path() / (sc + "_platform.json");
-    std::ofstream(copy) << text;
+    const auto copy = adas::test::platform_for_build(sc, dir.path(), ADAS_TEST_SOURCE_DIR, ADAS_TEST_FIRMWARE_DIR);
+    EXPECT_FALSE(copy.empty()) << "no platform file for " << sc;
     return " --param vp.platform=" + copy.string();
 }
 
