@@ -26,17 +26,21 @@ target_link_libraries(adas_master PUBLIC adas_fmi adas_ssp Threads::Threads PRIV
 
 add_executable(adas-cosim cli/main.cpp cli/report.cpp)
 target_link_libraries(adas-cosim PRIVATE adas_master CLI11::CLI11 nlohmann_json::nlohmann_json)
-# `adas-cosim report` runs scripts/report.py (and the scripts it imports): copied to build/share/adas-cosim/, where
-# it looks first; the source tree is the fallback.
+# `adas-cosim report` runs scripts/report.py (and the scripts it imports) from <bin>/../share/adas-cosim/ first, the
+# source tree second. In the build tree they are symbolic links to scripts/, so an edited script counts at once;
+# `cmake --install` copies them next to the installed binary.
 target_compile_definitions(adas-cosim PRIVATE ADAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set(report_scripts)
 foreach(script report.py plot_results.py task_trace.py)
-  set(copy ${PROJECT_BINARY_DIR}/share/adas-cosim/${script})
-  add_custom_command(OUTPUT ${copy}
-    COMMAND ${CMAKE_COMMAND} -E copy ${PROJECT_SOURCE_DIR}/scripts/${script} ${copy}
+  set(link ${PROJECT_BINARY_DIR}/share/adas-cosim/${script})
+  add_custom_command(OUTPUT ${link}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${PROJECT_BINARY_DIR}/share/adas-cosim
+    COMMAND ${CMAKE_COMMAND} -E create_symlink ${PROJECT_SOURCE_DIR}/scripts/${script} ${link}
     DEPENDS ${PROJECT_SOURCE_DIR}/scripts/${script}
     COMMENT "share/adas-cosim/${script}")
-  list(APPEND report_scripts ${copy})
+  list(APPEND report_scripts ${link})
+  install(PROGRAMS ${PROJECT_SOURCE_DIR}/scripts/${script} DESTINATION share/adas-cosim)
 endforeach()
 add_custom_target(adas_report_scripts DEPENDS ${report_scripts})
 add_dependencies(adas-cosim adas_report_scripts)
+install(TARGETS adas-cosim RUNTIME DESTINATION bin)

@@ -6,7 +6,7 @@ if [ "${1:-}" = "--help" ] || [ "${1:-}" = "-h" ]; then
   echo "The main job: setup, build, run the default scenario (scenarios/city_scd.ssd: 60 s in the city with SUMO"
   echo "traffic, the ODE car, the driver model, LKA and ATC as OSEK tasks on two vECUs over CAN) or SCENARIO.ssd"
   echo "into results/<run>/: results.csv, summary.json, drive.log, the report's PNGs (lane_position, lka_steer,"
-  echo "engine_speed, gear, clutch, tasks, plot) with report.md, and for vp scenarios can0.log (candump), vp_stats.json"
+  echo "engine_speed, gear, clutch, vp_speed, tasks, plot) with report.md, and for vp scenarios can0.log (candump), vp_stats.json"
   echo "and the vECUs' task traces with their timing reports."
   exit 0
 fi

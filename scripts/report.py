@@ -128,7 +128,7 @@ def pyplot():
 
 def plot_signals(runs, out_dir, name, title, panels):
     """One figure of signals, the runs overlaid; returns the file written or None when no run has any of them."""
-    lines = []  # (panel index, run index, series index, series, values)
+    lines = []  # (panel index, run index, series index, series, run, values)
     for p, (_, ss) in enumerate(panels):
         for k, s in enumerate(ss):
             for r, run in enumerate(runs):
@@ -149,7 +149,7 @@ def plot_signals(runs, out_dir, name, title, panels):
             several = len(runs) > 1
             # Overlaid runs often coincide: the earlier ones wider, so that they show under the later ones.
             width = 1.1 + (1.4 * (len(runs) - 1 - r) / (len(runs) - 1) if several else 0)
-            kw = {"color": f"C{r if several else k}", "linestyle": s["style"] if several else "-", "linewidth": width,
+            kw = {"color": f"C{r if several else k}", "linestyle": s["style"], "linewidth": width,
                   "label": f"{run.label}: {s['label']}" if several else s["label"]}
             if s["step"]:
                 ax.step(run.time, ys, where="post", **kw)
@@ -163,6 +163,42 @@ def plot_signals(runs, out_dir, name, title, panels):
     fig.suptitle(title, fontsize=10)
     fig.tight_layout()
     out = out_dir / name
+    fig.savefig(out, dpi=100)
+    plt.close(fig)
+    return out
+
+
+def plot_vp_speed(runs, out_dir):
+    """The CPU models' speed per vECU and run from vp_stats.json (cf. paper Fig. 16, there against the quantum: give
+    runs of several quanta, e.g. --param vp.quantum=0.0005); None when no run has VP statistics."""
+    stats = [(r, r.vp_stats["vecus"]) for r in runs if r.vp_stats.get("vecus")]
+    if not stats:
+        notice("vp_speed.png skipped: no run has a vp_stats.json with vECUs (vp.fmu's stats_file)")
+        return None
+    plt = pyplot()
+    ecus = []
+    for _, vecus in stats:
+        ecus += [e.get("name") for e in vecus if e.get("name") not in ecus]
+    width = 0.8 / len(ecus)
+    fig, ax = plt.subplots(figsize=(max(5, 1.6 * len(stats) + 2), 3.2))
+    for k, ecu in enumerate(ecus):
+        xs, ys = [], []
+        for x, (_, vecus) in enumerate(stats):
+            mips = next((e.get("mips") for e in vecus if e.get("name") == ecu), None)
+            if mips is not None:
+                xs.append(x - 0.4 + width * (k + 0.5))
+                ys.append(mips)
+        bars = ax.bar(xs, ys, width, label=ecu, color=f"C{k}")
+        ax.bar_label(bars, fmt="%.1f", fontsize=7)
+    ax.set_xticks(range(len(stats)))
+    ax.set_xticklabels([f"{r.label}\nquantum {1e6 * r.vp_stats['quantum_s']:.0f} µs" if "quantum_s" in r.vp_stats
+                        else r.label for r, _ in stats], fontsize=8)
+    ax.set_ylabel("CPU model speed [MIPS]\n(guest instructions per wall second)", fontsize=8)
+    ax.grid(True, axis="y", alpha=0.3)
+    ax.legend(fontsize=7)
+    fig.suptitle("Virtual platform speed (cf. paper Fig. 16)", fontsize=10)
+    fig.tight_layout()
+    out = out_dir / "vp_speed.png"
     fig.savefig(out, dpi=100)
     plt.close(fig)
     return out
@@ -354,6 +390,9 @@ def main(argv=None):
         pyplot()  # matplotlib present?
 
         figures = [f for f in (plot_signals(runs, out_dir, *fig) for fig in FIGURES) if f]
+        speed = plot_vp_speed(runs, out_dir)
+        if speed:
+            figures.append(speed)
         traces = []
         for r in runs:
             if not r.traces:

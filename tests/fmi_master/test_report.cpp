@@ -20,9 +20,9 @@ namespace fs = std::filesystem;
 using adas::test::run_command;
 using adas::test_support::temp_dir;
 
-/// The figures of one report: the paper-style ones and the overview.
-const std::array<const char*, 6> signal_figures{"lane_position.png", "lka_steer.png", "engine_speed.png", "gear.png",
-                                                "clutch.png", "plot.png"};
+/// The figures of a report with a VP run: the paper-style ones and the overview (tasks.png needs task traces).
+const std::array<const char*, 7> figures{"lane_position.png", "lka_steer.png", "engine_speed.png", "gear.png",
+                                         "clutch.png", "vp_speed.png", "plot.png"};
 
 /// What makes a PNG file usable: the signature, an IHDR of a plausible picture size, an IEND at the end.
 void expect_png(const fs::path& file)
@@ -75,7 +75,8 @@ const fs::path& country_run(const std::string& name)
     std::string extra;
     if (name == "country_scd")
         extra = " --param vp.platform=" +
-                adas::test::platform_for_build("scd", out, ADAS_TEST_SOURCE_DIR, ADAS_TEST_FIRMWARE_DIR).string();
+                adas::test::platform_for_build("scd", out, ADAS_TEST_SOURCE_DIR, ADAS_TEST_FIRMWARE_DIR).string() +
+                " --param vp.stats_file=" + (out / "vp_stats.json").string();
     const auto ssd = adas::test::scenario_for_build(fs::path(ADAS_TEST_SOURCE_DIR) / "scenarios" / (name + ".ssd"),
                                                     dir.path(), ADAS_TEST_FMU_DIR);
     const auto r = run_command(adas::test::cosim() + " run " + ssd.string() + " --stop 3 -q --out " + out.string() + extra);
@@ -106,7 +107,7 @@ TEST(Report, OneRunGivesThePaperFiguresAndItsNumbers)
     const auto& scd = country_run("country_scd");
     const auto r = run_command(report_cmd(scd.string()));
     ASSERT_EQ(r.exit_code, 0) << r.output;
-    for (const char* f : signal_figures) expect_png(scd / f);
+    for (const char* f : figures) expect_png(scd / f);
     expect_png(scd / "tasks.png");
     EXPECT_EQ(r.output.find("no steer_adas"), std::string::npos) << r.output;
 
@@ -123,6 +124,11 @@ TEST(Report, OneRunGivesThePaperFiguresAndItsNumbers)
     EXPECT_EQ(table_row(md, "top gear"),
               std::vector<std::string>{std::to_string(static_cast<int>(*std::max_element(gear.begin(), gear.end())))});
     EXPECT_EQ(table_row(md, "steps"), std::vector<std::string>{std::to_string(csv.at("time").size() - 1)});
+    for (const char* row : {"ecu1 MIPS", "ecu2 MIPS", "CAN load"}) {
+        const auto cells = table_row(md, row);
+        ASSERT_EQ(cells.size(), 1u) << row << "\n" << md;
+        EXPECT_GT(std::stod(cells[0]), 0.0) << row;
+    }
 }
 
 TEST(Report, TwoRunsAreOverlaidWithTheirLabels)
@@ -133,7 +139,7 @@ TEST(Report, TwoRunsAreOverlaidWithTheirLabels)
     const auto r = run_command(report_cmd(scd.string() + " " + mil.string() + " --label SCD MiL --out " +
                                           out.path().string()));
     ASSERT_EQ(r.exit_code, 0) << r.output;
-    for (const char* f : signal_figures) expect_png(out / f);
+    for (const char* f : figures) expect_png(out / f);
     expect_png(out / "tasks.png"); // SCD's vECUs
     // adas.steer_adas / adas.gear_cmd are found by variable name like vp.*; MiL has no task trace.
     EXPECT_EQ(r.output.find("MiL: no steer_adas"), std::string::npos) << r.output;
@@ -149,7 +155,8 @@ TEST(Report, TwoRunsAreOverlaidWithTheirLabels)
 
 TEST(Report, SignalsARunDoesNotHaveAreSkippedWithANotice)
 {
-    // The chain example has none of the vehicle's signals: every paper figure is skipped, plot.png shows its columns.
+    // The chain example has none of the vehicle's signals and no VP: every paper figure is skipped, plot.png shows
+    // its columns.
     temp_dir d;
     const auto chain = chain_run(d);
     const auto r = run_command(report_cmd(chain.string()));
@@ -158,6 +165,7 @@ TEST(Report, SignalsARunDoesNotHaveAreSkippedWithANotice)
     EXPECT_NE(r.output.find("gear.png skipped"), std::string::npos) << r.output;
     EXPECT_FALSE(fs::exists(chain / "lane_position.png"));
     EXPECT_FALSE(fs::exists(chain / "tasks.png"));
+    EXPECT_FALSE(fs::exists(chain / "vp_speed.png"));
     expect_png(chain / "plot.png");
     EXPECT_NE(adas::test::read_text(chain / "report.md").find("plot.png"), std::string::npos);
 }
