@@ -13,15 +13,19 @@ namespace {
 constexpr unsigned rec(unsigned kind, unsigned id) { return kind << 24 | id; }
 enum : unsigned { run = 1, preempt = 2, isr_in = 3, isr_out = 4, activate = 5, waits = 6, terminate = 7, release = 8 };
 
+/// Writes the records as dir/trace.csv, and dir/names.json (tasks A, B; ISR Rx).
+void write_trace(const std::vector<std::pair<long, unsigned>>& records, adas::test_support::temp_dir& dir)
+{
+    std::ofstream csv(dir / "trace.csv");
+    csv << "time_ns,value\n";
+    for (const auto& [t, v] : records) csv << t << "," << v << "\n";
+    std::ofstream(dir / "names.json") << R"({"tasks": [{"id": 0, "name": "A"}, {"id": 1, "name": "B"}],
+                                            "isrs": [{"id": 0, "name": "Rx"}]})";
+}
+
 nlohmann::json analyse(const std::vector<std::pair<long, unsigned>>& records, adas::test_support::temp_dir& dir)
 {
-    {
-        std::ofstream csv(dir / "trace.csv");
-        csv << "time_ns,value\n";
-        for (const auto& [t, v] : records) csv << t << "," << v << "\n";
-        std::ofstream(dir / "names.json") << R"({"tasks": [{"id": 0, "name": "A"}, {"id": 1, "name": "B"}],
-                                                "isrs": [{"id": 0, "name": "Rx"}]})";
-    }
+    write_trace(records, dir);
     const auto r = adas::test::run_command("/usr/bin/python3 " + std::string(ADAS_TEST_SOURCE_DIR) + "/scripts/task_trace.py " +
                                            (dir / "trace.csv").string() + " --names " + (dir / "names.json").string() +
                                            " --json " + (dir / "report.json").string());
@@ -73,6 +77,27 @@ TEST(TaskTrace, ExecutionIsNetOfPreemptionAndIsrs)
     EXPECT_EQ(rep["isrs"][0]["name"], "Rx");
     EXPECT_EQ(rep["isrs"][0]["exec_ns"]["mean"], 100);
     EXPECT_EQ(rep["span_ns"], 10300);
+}
+
+TEST(TaskTrace, SegmentsSayWhoHadTheCpuWhen)
+{
+    // The trace of ExecutionIsNetOfPreemptionAndIsrs through the module's segments(), as adas-cosim report draws its
+    // task timeline (docs/report.md): owners by the same rule, same-owner pieces merged, clipped to [250, 900).
+    adas::test_support::temp_dir dir;
+    write_trace({{0, rec(activate, 0)}, {100, rec(run, 0)}, {300, rec(isr_in, 0)}, {350, rec(activate, 1)}, {360, 0x42},
+                 {400, rec(isr_out, 0)}, {500, rec(preempt, 0)}, {500, rec(run, 1)}, {550, rec(waits, 1)},
+                 {560, rec(release, 1)}, {600, rec(run, 1)}, {750, rec(terminate, 1)}, {800, rec(run, 0)},
+                 {1000, rec(terminate, 0)}},
+                dir);
+    const auto r = adas::test::run_command(
+        "/usr/bin/python3 -c \"import sys, json; sys.path.insert(0, '" + std::string(ADAS_TEST_SOURCE_DIR) +
+        "/scripts'); import task_trace; print(json.dumps(task_trace.segments(task_trace.read_trace('" +
+        (dir / "trace.csv").string() + "'), 250, 900)))\"");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const auto expected = nlohmann::json::parse(R"([[250, 300, "task", 0], [300, 400, "isr", 0], [400, 500, "task", 0],
+        [500, 550, "task", 1], [550, 600, "idle", null], [600, 750, "task", 1], [750, 800, "idle", null],
+        [800, 900, "task", 0]])");
+    EXPECT_EQ(nlohmann::json::parse(r.output), expected) << r.output;
 }
 
 TEST(TaskTrace, NestedIsrsCountOnlyTheirOwnTime)
