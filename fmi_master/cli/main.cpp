@@ -20,6 +20,7 @@
 #include "adas/ssp/system_structure.h"
 #include "progress_bar.h"
 #include "sweep.h"
+#include "report.h"
 
 namespace fs = std::filesystem;
 
@@ -163,12 +164,15 @@ int main(int argc, char** argv)
 
     adas::cli::sweep_args sa;
     auto* sweep = adas::cli::add_sweep_command(app, sa);
+    adas::cli::report_args rp;
+    auto* report = adas::cli::add_report_command(app, rp);
 
     CLI11_PARSE(app, argc, argv);
     try {
         if (*run) return run_command(ra);
         if (*sweep) return adas::cli::sweep_command(sa);
         if (*inspect) return inspect_command(fmu_path);
+        if (*report) return adas::cli::report_command(rp);
     } catch (const std::exception& e) {
         std::cerr << "adas-cosim: error: " << e.what() << "\n";
         return g_cancel.load() ? 130 : 1;
