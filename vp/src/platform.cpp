@@ -81,15 +81,28 @@ void platform::run_until(sim_time t)
         sim_time end{sim_duration{(now_.time_since_epoch().count() / q + 1) * q}};
         if (end > t) end = t;
         strategy_->run_quantum(vecu_ptrs_, end);
-        // The kernel follows; the CAN buses run at the boundary, on this thread, before the tool couplings.
-        sc_core::sc_start(to_sc_time(end - now_));
         now_ = end;
         ++quanta_;
+        // The CAN buses run at the boundary, on this thread, before the tool couplings.
         for (auto* b : bus_ptrs_) b->exchange(now_);
         for (auto* v : vecu_ptrs_) v->end_quantum();
-        for (auto& h : hooks_) h(now_);
+        if (!hooks_.empty()) {
+            sync_kernel(); // a coupling sees the kernel at the boundary
+            for (auto& h : hooks_) h(now_);
+        }
     }
+    sync_kernel();
     wall_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+}
+
+void platform::sync_kernel()
+{
+    // Nothing in the platform is a SystemC process (the models are thread-confined and take time from the
+    // annotated delay), so the kernel only has to show the platform's time whenever someone can look: before the
+    // boundary hooks and when run_until() returns. One sc_start per quantum cost ≈ 0.1–0.2 µs of a 100 µs
+    // quantum's ≈ 6 µs hand-off.
+    const sim_time k = kernel_time();
+    if (now_ > k) sc_core::sc_start(to_sc_time(now_ - k));
 }
 
 void platform::run(std::optional<sim_time> limit)

@@ -7,6 +7,10 @@
 #include <mutex>
 #include <thread>
 
+#if defined(__linux__)
+#include <sched.h>
+#endif
+
 #include "adas/core/error.h"
 #include "adas/vp/vecu.h"
 
@@ -34,28 +38,44 @@ public:
 /// Waits until `done()`: pause-spins for up to `spin` / 2 (at most 25 µs), then yield-spins (an oversubscribed host
 /// gives the core to the thread we wait for) until `spin` has passed, then calls `block()`. The pause phase is
 /// long on purpose: a sched_yield costs 1–2 µs on the virtual machines we measured, more than a whole short
-/// quantum's hand-off, so yielding early made the wake-up late.
-template <class Done, class Block>
-void spin_then_block(std::chrono::microseconds spin, Done done, Block block)
+/// quantum's hand-off, so yielding early made the wake-up late. But when `same_core()` says the thread we wait for
+/// was last seen on our core (the host put both on one core, e.g. because other processes keep the other busy),
+/// pausing only delays it: then the wait yields at once. Without that, each hand-off cost the whole pause phase
+/// and a loaded host fell into 30 µs quanta. The clock is first read after 64 pauses: a read costs 50–160 ns
+/// under kvm-clock, and most waits of a busy platform end sooner.
+template <class Done, class SameCore, class Block>
+void spin_then_block(std::chrono::microseconds spin, Done done, SameCore same_core, Block block)
 {
     using clock = std::chrono::steady_clock;
-    const auto start = clock::now();
+    clock::time_point start{};
     const auto pause_phase = std::min(spin / 2, std::chrono::microseconds{25});
-    bool yielding = false;
+    bool yielding = same_core();
     for (unsigned n = 1; !done(); ++n) {
-        if (yielding || (n & 63) == 0) { // a clock read costs ~30 ns, a yield ~2 µs, a pause ~30 ns
-            const auto waited = clock::now() - start;
+        if (yielding || (n & 63) == 0) {
+            const auto now = clock::now();
+            if (start == clock::time_point{}) start = now; // the first read (after 64 pauses, or at once when yielding)
+            const auto waited = now - start;
             if (waited > spin) {
                 block();
                 return;
             }
-            yielding = waited > pause_phase;
+            yielding = yielding || waited > pause_phase || same_core();
         }
         if (yielding)
             std::this_thread::yield();
         else
             cpu_relax();
     }
+}
+
+/// The CPU the calling thread runs on, or -1 where that is unknown.
+inline int current_cpu()
+{
+#if defined(__linux__)
+    return sched_getcpu();
+#else
+    return -1;
+#endif
 }
 
 /// Spin-then-block barrier hand-off between the SystemC thread and T − 1 workers.
@@ -69,8 +89,9 @@ void spin_then_block(std::chrono::microseconds spin, Done done, Block block)
 class per_vecu_threads final : public sync_strategy {
 public:
     per_vecu_threads(unsigned vecus, unsigned threads, std::chrono::microseconds spin, bool adaptive)
-        : threads_(threads), spin_(spin), adaptive_(adaptive), errors_(vecus), busy_s_(threads), seq_share_(threads, 0.0)
+        : threads_(threads), spin_(spin), adaptive_(adaptive), errors_(vecus), busy_s_(threads), seq_share_(threads, 0.0), cpu_(threads)
     {
+        for (auto& c : cpu_) c.v.store(-1);
         for (unsigned k = 1; k < threads_; ++k) workers_.emplace_back([this, k] { worker(k); });
     }
     ~per_vecu_threads() override
@@ -159,7 +180,9 @@ private:
     /// Thread k runs vECUs k, k + threads, ... (a vECU keeps its thread, its core and its caches).
     void run_share(unsigned k)
     {
-        const auto t0 = std::chrono::steady_clock::now();
+        note_cpu(k);
+        // Timed only when adaptive: a clock read is a noticeable part of a short quantum's hand-off.
+        const auto t0 = adaptive_ ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
         const auto& v = *job_vecus_;
         for (std::size_t i = k; i < v.size(); i += threads_) {
             try {
@@ -168,7 +191,21 @@ private:
                 errors_[i] = std::current_exception();
             }
         }
-        busy_s_[k].v = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        if (adaptive_) busy_s_[k].v = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    }
+
+    /// Thread k publishes the CPU it runs on, written only when it changed (an unchanged line stays shared and
+    /// costs the reader nothing).
+    void note_cpu(unsigned k)
+    {
+        const int c = current_cpu();
+        if (cpu_[k].v.load(std::memory_order_relaxed) != c) cpu_[k].v.store(c, std::memory_order_relaxed);
+    }
+    /// Whether thread k was last seen on the caller's CPU.
+    bool on_my_core(unsigned k) const
+    {
+        const int c = current_cpu();
+        return c >= 0 && cpu_[k].v.load(std::memory_order_relaxed) == c;
     }
 
     void worker(unsigned k)
@@ -176,8 +213,10 @@ private:
         std::uint64_t seen = 0;
         for (;;) {
             // Wait for the next quantum: spin first (a blocking wake-up on another core is slow), then block.
+            note_cpu(k);
             spin_then_block(
                 spin_, [&] { return generation_.load(std::memory_order_acquire) != seen; },
+                [&] { return on_my_core(0); },
                 [&] {
                     std::unique_lock<std::mutex> lk(m_);
                     sleepers_.fetch_add(1);
@@ -199,6 +238,11 @@ private:
     {
         spin_then_block(
             spin_, [&] { return completed_.load(std::memory_order_acquire) >= done_target_; },
+            [&] {
+                for (unsigned k = 1; k < threads_; ++k)
+                    if (on_my_core(k)) return true;
+                return false;
+            },
             [&] {
                 std::unique_lock<std::mutex> lk(m_);
                 caller_sleeping_.store(true);
@@ -225,6 +269,7 @@ private:
     };
     std::vector<padded<double>> busy_s_; ///< each thread's time in run_until() during the last parallel quantum
     std::vector<double> seq_share_; ///< the same, estimated from the vECUs' times in a sequential quantum
+    std::vector<padded<std::atomic<int>>> cpu_; ///< the CPU each thread was last seen on (-1: not yet)
     // What the caller publishes for a quantum, on one line the workers only read.
     alignas(64) std::atomic<std::uint64_t> generation_{0};
     const std::vector<vecu*>* job_vecus_ = nullptr;

@@ -70,6 +70,9 @@ public:
     void finish();
 
 private:
+    /// Advances the SystemC kernel to the platform's time (it lags behind between boundary hooks).
+    void sync_kernel();
+
     platform_config config_;
     std::vector<std::unique_ptr<vecu>> vecus_;
     std::vector<vecu*> vecu_ptrs_;
