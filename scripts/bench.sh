@@ -1,12 +1,19 @@
 #!/usr/bin/env bash
-# Runs the benchmarks (on demand, not in CI) and writes JSON to bench/results/.
+# Runs the per-component benchmarks (on demand, not in CI) and writes one JSON per tool to bench/results/.
+# The suite against the paper (MIPS vs quantum in SCA-SCD, co-simulation speed, speedup, traffic scaling, accuracy vs
+# quantum; <date>.json + <date>.md) is bench/run (docs/benchmarks.md); `scripts/bench.sh --suite [ARGS]` runs it.
 set -euo pipefail
 if [ "${1:-}" = "--help" ] || [ "${1:-}" = "-h" ]; then
-  echo "usage: scripts/bench.sh"
-  echo "Build and run the benchmarks; JSON into bench/results/."
+  echo "usage: scripts/bench.sh [--suite [bench/run options]]"
+  echo "Build and run the per-component benchmarks; JSON into bench/results/."
+  echo "--suite: run bench/run instead, the benchmark suite against the paper (docs/benchmarks.md)."
   exit 0
 fi
 cd "$(dirname "$0")/.."
+if [ "${1:-}" = "--suite" ]; then
+  shift
+  exec bench/run "$@"
+fi
 bash scripts/build.sh >/dev/null
 mkdir -p bench/results
 build/bin/bench_master --out bench/results/master.json "$@"
