@@ -148,8 +148,9 @@ TEST(BenchRun, QuickFillsEveryRow)
     for (const auto& row : s["a_mips"]["firmware"])
         for (const char* k : {"compute_1_vecu", "compute_2_vecus_2_threads", "mixed_1_vecu", "mixed_2_vecus_2_threads"})
             EXPECT_GT(row[k].get<double>(), 0) << k;
-    if (fs::exists("/usr/bin/qemu-system-arm"))
+    if (fs::exists("/usr/bin/qemu-system-arm")) {
         for (const auto& row : s["a_mips"]["qemu_reference"]) EXPECT_GT(row["qemu_mips"].get<double>(), 0);
+    }
     std::set<std::string> scs;
     for (const auto& row : s["a_mips"]["configurations"]) {
         scs.insert(row["sc"].get<std::string>());
