@@ -39,6 +39,8 @@ std::vector<std::uint64_t> run(backend_kind backend, std::int32_t seed, int step
         trace.push_back(static_cast<std::uint64_t>(out.vehicles));
         trace.push_back(static_cast<std::uint64_t>(out.collisions));
         trace.push_back(static_cast<std::uint64_t>(out.teleports));
+        bits(out.mean_speed);
+        trace.push_back(static_cast<std::uint64_t>(out.ego_collisions));
         bits(ego.x());
         bits(ego.speed());
     }

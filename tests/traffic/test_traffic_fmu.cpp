@@ -84,13 +84,17 @@ TEST(TrafficFmu, RunsTheCityScenarioWithTheScriptedEgo)
     const auto c = read_csv(out / "results.csv");
     ASSERT_GT(c.rows.size(), 100u);
     for (const char* col : {"traffic.vehicles", "traffic.collisions", "traffic.teleports", "traffic.leader_gap",
-                            "traffic.tls_state", "traffic.tls_dist", "traffic.speed_limit", "ego.x", "ego.speed"})
+                            "traffic.tls_state", "traffic.tls_dist", "traffic.speed_limit", "traffic.mean_speed",
+                            "traffic.ego_collisions", "ego.x", "ego.speed"})
         EXPECT_NE(std::find(c.header.begin(), c.header.end(), col), c.header.end()) << col;
     const std::size_t last = c.rows.size() - 1;
     EXPECT_GT(c.at(last, "traffic.vehicles"), 200);      // normal traffic (scale 0.1 of 5000)
     EXPECT_NEAR(c.at(last, "traffic.speed_limit"), 30 / 3.6, 0.01); // the ego starts in the 30 km/h district
     EXPECT_GT(c.at(last, "ego.x"), c.at(0, "ego.x") + 10);  // and drives
     EXPECT_GE(c.at(last, "traffic.tls_dist"), 0);         // towards the light at n3_5
+    EXPECT_GT(c.at(last, "traffic.mean_speed"), 1);        // the background traffic moves
+    EXPECT_LT(c.at(last, "traffic.mean_speed"), 50 / 3.6 * 1.3); // at city speeds (speedFactor spread)
+    EXPECT_EQ(c.at(last, "traffic.ego_collisions"), 0);
 }
 
 TEST(TrafficFmu, RunsTheCountryScenario)

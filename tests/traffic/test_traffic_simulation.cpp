@@ -110,7 +110,41 @@ TEST(Ego, AFollowerBrakesBehindTheEgoWhenItStops)
     EXPECT_LT(min_gap, 5.0);                                 // and closed up (car minGap 2.5 m)
     EXPECT_GT(follower_max_decel, 1.0);                      // by braking
     EXPECT_EQ(sim.outputs().collisions, 0);
+    EXPECT_EQ(sim.outputs().ego_collisions, 0);
     EXPECT_EQ(libsumo::Vehicle::getLeader("follower", 100).first, "ego");
+}
+
+TEST(Ego, DrivenThroughAStandingCarItCountsAsTheEgosCollision)
+{
+    auto o = options();
+    o.ego_route = {"n3_5-n4_5", "n4_5-n5_5"};
+    traffic_simulation sim(o);
+    straight_ego ego{{650.5, 998.4, 0.0, 10.0}};
+    sim.start(at_seconds(0), ego.in);
+    // a car standing 100 m into the edge, in the ego's lane; the ego is moved by its inputs and never brakes
+    sim.api().add_vehicle("standing", "adas_ego_route", "car", "0", "100", "0");
+    sim.step(step20, ego.in);
+    ego.advance(0.02);
+    libsumo::Vehicle::setSpeed("standing", 0);
+    // SUMO's own view: the steps in which the ego is in getCollidingVehiclesIDList, and how many runs of them
+    int steps_in_collision = 0, episodes = 0;
+    bool before = false;
+    for (int k = 0; k < 500; ++k) { // 10 s: the ego reaches the car after about 5 s and drives through it
+        sim.step(step20, ego.in);
+        ego.advance(0.02);
+        const auto ids = libsumo::Simulation::getCollidingVehiclesIDList();
+        const bool now = std::find(ids.begin(), ids.end(), "ego") != ids.end();
+        steps_in_collision += now;
+        episodes += now && !before;
+        before = now;
+    }
+    EXPECT_GT(ego.in.x, libsumo::Vehicle::getPosition("standing").x + 10); // past it
+    // SUMO flags the ego that moveToXY drives through the car at the first contact and again where their fronts
+    // pass, not in the steps between (nor while it stands inside it): two collisions here
+    EXPECT_GE(episodes, 1);
+    EXPECT_EQ(sim.outputs().ego_collisions, episodes);
+    EXPECT_EQ(sim.outputs().collisions, episodes); // the only collisions: the ego's
+    EXPECT_GE(steps_in_collision, episodes);
 }
 
 namespace {
@@ -171,7 +205,7 @@ TEST(Outputs, LeaderAndTrafficLightMatchSumosOwnQueries)
     ASSERT_FALSE(sim.ego_route().empty());
     EXPECT_EQ(sim.ego_route().front(), "n0_5-n1_5");
     sim.api().add_vehicle("ahead", "adas_ego_route", "car", "0", "60", "5");
-    int with_leader = 0, with_light = 0, seen_red = 0, seen_green = 0;
+    int with_leader = 0, with_light = 0, seen_red = 0, seen_green = 0, moving = 0;
     for (int k = 0; k < 3500; ++k) { // 70 s
         const auto& out = sim.outputs();
         ego.step(0.02 * k, 0.02, {out.leader_gap, out.leader_speed, out.tls_state, out.tls_dist});
@@ -201,11 +235,22 @@ TEST(Outputs, LeaderAndTrafficLightMatchSumosOwnQueries)
             EXPECT_EQ(out.speed_limit, libsumo::Lane::getMaxSpeed(lane));
         }
         EXPECT_EQ(out.vehicles, libsumo::Vehicle::getIDCount() - 1);
+        // the background vehicles on a lane, one by one
+        double speed_sum = 0;
+        int on_lanes = 0;
+        for (const auto& id : libsumo::Vehicle::getIDList()) {
+            if (id == "ego" || libsumo::Vehicle::getLaneID(id).empty()) continue;
+            speed_sum += libsumo::Vehicle::getSpeed(id);
+            ++on_lanes;
+        }
+        EXPECT_NEAR(out.mean_speed, on_lanes > 0 ? speed_sum / on_lanes : 0.0, 1e-9);
+        moving += out.mean_speed > 1.0;
     }
     EXPECT_GT(with_leader, 100);
     EXPECT_GT(with_light, 100);
     EXPECT_GT(seen_red, 10);
     EXPECT_GT(seen_green, 10);
+    EXPECT_GT(moving, 3000); // the background traffic moves
     EXPECT_GT(ego.s(), 400.0) << "the ego got stuck";
 }
 

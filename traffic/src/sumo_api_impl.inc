@@ -34,6 +34,22 @@ auto checked(const char* call, F&& f) -> decltype(f())
     }
 }
 
+/// The number in a subscription result (libsumo and libtraci both deliver an int as TraCIInt, a double as
+/// TraCIDouble).
+int number_of(const libsumo::TraCIResult& r)
+{
+    if (const auto* i = dynamic_cast<const libsumo::TraCIInt*>(&r)) return i->value;
+    if (const auto* d = dynamic_cast<const libsumo::TraCIDouble*>(&r)) return static_cast<int>(d->value);
+    throw adas::error("SUMO subscription: a lane's vehicle number is not a number (" + r.getString() + ")");
+}
+
+double value_of(const libsumo::TraCIResult& r)
+{
+    if (const auto* d = dynamic_cast<const libsumo::TraCIDouble*>(&r)) return d->value;
+    if (const auto* i = dynamic_cast<const libsumo::TraCIInt*>(&r)) return i->value;
+    throw adas::error("SUMO subscription: a lane's mean speed is not a number (" + r.getString() + ")");
+}
+
 class SUMO_IMPL final : public sumo_api {
 public:
     SUMO_IMPL() : label_("adas-traffic-" + std::to_string(++instances_)) {}
@@ -127,6 +143,32 @@ public:
     {
         select();
         return checked("edge.getIDList", [] { return ::SUMO_NS::Edge::getIDList(); });
+    }
+    void subscribe_road_traffic() override
+    {
+        select();
+        checked("lane.subscribe", [] {
+            for (const auto& l : ::SUMO_NS::Lane::getIDList())
+                ::SUMO_NS::Lane::subscribe(l, {libsumo::LAST_STEP_VEHICLE_NUMBER, libsumo::LAST_STEP_MEAN_SPEED});
+            return 0;
+        });
+    }
+    road_traffic road_traffic_totals() override
+    {
+        select();
+        return checked("lane.getAllSubscriptionResults", [] {
+            road_traffic out;
+            for (const auto& [lane, values] : ::SUMO_NS::Lane::getAllSubscriptionResults()) {
+                const auto n = values.find(libsumo::LAST_STEP_VEHICLE_NUMBER);
+                const auto v = values.find(libsumo::LAST_STEP_MEAN_SPEED);
+                if (n == values.end() || v == values.end()) continue;
+                const int count = number_of(*n->second);
+                if (count == 0) continue; // an empty lane reports its speed limit as the mean
+                out.vehicles += count;
+                out.speed_sum += count * value_of(*v->second);
+            }
+            return out;
+        });
     }
     double lane_max_speed(const std::string& lane) override
     {

@@ -149,6 +149,7 @@ void traffic_simulation::start(sim_time t0, const ego_input& ego0)
         define_ego_route(ego0);
         add_ego();
     }
+    api_->subscribe_road_traffic();
     last_speed_limit_ = 0; // nothing known yet (speed_limit_at falls back to it off the road)
     last_speed_limit_ = speed_limit_at(ego0);
     out_.speed_limit = last_speed_limit_;
@@ -286,6 +287,7 @@ void traffic_simulation::after_sumo_step()
     int fresh = 0;
     for (const auto& id : now) fresh += colliding_.count(id) == 0;
     out_.collisions += (fresh + 1) / 2;
+    if (options_.ego && now.count(options_.ego_id) && !colliding_.count(options_.ego_id)) ++out_.ego_collisions;
     colliding_ = std::move(now);
     if (options_.ego && ego_added_) {
         try {
@@ -342,6 +344,13 @@ void traffic_simulation::read_outputs(const ego_input& ego)
         ego_counted = std::find(ids.begin(), ids.end(), options_.ego_id) != ids.end() ? 1 : 0;
     }
     out_.vehicles = api_->vehicle_count() - ego_counted;
+    // The vehicles on lanes (teleporting ones are not) and their speeds, the ego taken out.
+    auto road = api_->road_traffic_totals();
+    if (ego_in_net_ && road.vehicles > 0) {
+        road.vehicles -= 1;
+        road.speed_sum -= api_->speed(options_.ego_id);
+    }
+    out_.mean_speed = road.vehicles > 0 ? std::max(0.0, road.speed_sum / road.vehicles) : 0.0;
     if (!options_.ego) return;
     if (!ego_in_net_) {
         out_.leader_gap = -1;

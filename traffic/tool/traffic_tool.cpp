@@ -55,6 +55,8 @@ public:
         v.bind("vehicles", out_.vehicles).output();
         v.bind("collisions", out_.collisions).output();
         v.bind("teleports", out_.teleports).output();
+        v.bind("mean_speed", out_.mean_speed).output().unit("m/s");
+        v.bind("ego_collisions", out_.ego_collisions).output();
     }
 
     void instantiate(const fip::instance_info& info) override { resource_dir_ = info.resource_dir; }
@@ -99,7 +101,8 @@ public:
         if (!sim_) return;
         // The run's totals, for the master's log (the same values are the last row of results.csv).
         std::string summary = "SUMO summary: " + std::to_string(out_.teleports) + " teleports, " +
-                              std::to_string(out_.collisions) + " collisions, " + std::to_string(out_.vehicles) +
+                              std::to_string(out_.collisions) + " collisions (" +
+                              std::to_string(out_.ego_collisions) + " of the ego), " + std::to_string(out_.vehicles) +
                               " vehicles at the end";
         if (sim_->ego_reinsertions() > 0)
             summary += ", ego re-added " + std::to_string(sim_->ego_reinsertions()) + " times";

@@ -45,6 +45,13 @@ struct road_position {
     int lane = 0;
 };
 
+/// What the vehicles on the roads add up to (edge.getLastStepVehicleNumber and getLastStepMeanSpeed over every
+/// normal and internal edge): vehicles on a lane, and the sum of their speeds.
+struct road_traffic {
+    int vehicles = 0;
+    double speed_sum = 0; ///< [m/s], summed over those vehicles
+};
+
 /// A planar position in network coordinates [m].
 struct position_2d {
     double x = 0, y = 0;
@@ -83,6 +90,11 @@ public:
 
     /// edge.getIDList (normal and internal edges).
     virtual std::vector<std::string> edge_ids() = 0;
+    /// edge.subscribe(LAST_STEP_VEHICLE_NUMBER, LAST_STEP_MEAN_SPEED) for every edge, normal and internal: from
+    /// then on every step delivers them in one batch (for libtraci one round trip, not two per edge).
+    virtual void subscribe_road_traffic() = 0;
+    /// The totals of the subscribed edge values after the last step (subscribe_road_traffic first).
+    virtual road_traffic road_traffic_totals() = 0;
     /// lane.getMaxSpeed [m/s].
     virtual double lane_max_speed(const std::string& lane) = 0;
     /// route.getIDList.

@@ -71,6 +71,8 @@ struct traffic_outputs {
     std::int32_t vehicles = 0;  ///< background vehicles in the network (the ego not counted)
     std::int32_t collisions = 0; ///< collisions since the start (vehicles newly in one, two to a collision)
     std::int32_t teleports = 0;  ///< SUMO teleports since the start (jams resolved by moving a vehicle on)
+    double mean_speed = 0;       ///< mean speed of the background vehicles on the roads [m/s]; 0 when there are none
+    std::int32_t ego_collisions = 0; ///< collisions the ego was in since the start (part of `collisions`)
 };
 
 /// SUMO plus the ego. Not copyable; one per process with the libsumo backend.
