@@ -1,0 +1,255 @@
+#!/usr/bin/python3
+"""What happened to the ego and to the traffic in a run (docs/stress.md, "The event report").
+
+Reads RESULTS_DIR/results.csv (and summary.json when there is one) as `adas-cosim run` writes them and computes
+
+  ego      min gap to its leader (traffic.leader_gap, -1 = none ignored), time with a gap below --gap-threshold,
+           lane departures (a seen lane line nearer than --half-width to the measuring point, from
+           vehicle.lane_d_left/right: count and total time), red-light violations (the stop line crossed while the
+           light was red: tls_dist goes from at most --stop-line-window metres to none (-1) or jumps up to the next
+           light, and tls_state was 3 just before), collisions (traffic.ego_collisions), distance, speeds;
+  traffic  teleports and collisions (the run's totals), peak and mean background vehicles, the mean speed of the
+           background vehicles (traffic.mean_speed weighted by traffic.vehicles over time);
+  run      status, simulated and wall time, real-time factor (summary.json).
+
+Each row of results.csv stands for the time until the next row. Writes RESULTS_DIR/metrics.json and
+RESULTS_DIR/metrics.md unless --json / --md name other files; prints the markdown.
+
+  scripts/drive_metrics.py RESULTS_DIR [--json OUT] [--md OUT] [--traffic traffic] [--vehicle vehicle]
+"""
+import argparse
+import csv
+import json
+import math
+import pathlib
+import sys
+
+RED = 3
+
+
+def read_columns(path, wanted):
+    """The columns of results.csv that exist among `wanted`, as lists of floats (true/false as 1/0)."""
+    with open(path, newline="") as f:
+        reader = csv.reader(f)
+        try:
+            header = next(reader)
+        except StopIteration:
+            raise SystemExit(f"{path}: empty file (was the run stopped before its first step?)")
+        index = {name: i for i, name in enumerate(header)}
+        if "time" not in index:
+            raise SystemExit(f"{path}: no 'time' column (not a results.csv of adas-cosim run)")
+        present = [c for c in wanted if c in index]
+        cols = {c: [] for c in present}
+        for line, row in enumerate(reader, start=2):
+            if not row:
+                continue
+            for c in present:
+                v = row[index[c]]
+                try:
+                    cols[c].append(1.0 if v == "true" else 0.0 if v == "false" else float(v))
+                except ValueError:
+                    raise SystemExit(f"{path}:{line}: column {c}: '{v}' is not a number")
+    return cols
+
+
+def durations(time):
+    """How long each row stands for: until the next row; the last row as long as the one before it."""
+    n = len(time)
+    if n < 2:
+        return [0.0] * n
+    dt = [time[i + 1] - time[i] for i in range(n - 1)]
+    dt.append(dt[-1])
+    return dt
+
+
+def intervals(flags, time, dt):
+    """Maximal runs of True: (start time, duration) each."""
+    out = []
+    start = None
+    length = 0.0
+    for f, t, d in zip(flags, time, dt):
+        if f:
+            if start is None:
+                start, length = t, 0.0
+            length += d
+        elif start is not None:
+            out.append((start, length))
+            start = None
+    if start is not None:
+        out.append((start, length))
+    return out
+
+
+def gap_metrics(gap, time, dt, threshold):
+    seen = [(g, t) for g, t in zip(gap, time) if g >= 0]
+    if not seen:
+        return {"min_gap_m": None, "min_gap_time_s": None, "time_gap_below_threshold_s": 0.0,
+                "gap_threshold_m": threshold}
+    g_min, t_min = min(seen)
+    below = float(sum(d for g, d in zip(gap, dt) if 0 <= g < threshold))
+    return {"min_gap_m": g_min, "min_gap_time_s": t_min, "time_gap_below_threshold_s": below,
+            "gap_threshold_m": threshold}
+
+
+def departure_metrics(d_left, d_right, time, dt, half_width):
+    def near(d):
+        return 0 <= d < half_width
+    flags = [near(l) or near(r) for l, r in zip(d_left, d_right)]
+    runs = intervals(flags, time, dt)
+    return {"lane_departures": len(runs), "lane_departure_time_s": float(sum(d for _, d in runs)),
+            "lane_departure_starts_s": [t for t, _ in runs], "half_width_m": half_width}
+
+
+def red_light_metrics(tls_dist, tls_state, time, window):
+    """Stop lines crossed: tls_dist was in [0, window] and then is -1 or larger (the next light). Red crossings are
+    violations; yellow ones are counted apart."""
+    violations, yellow, crossed = [], 0, 0
+    prev_d, prev_s = None, None
+    for d, s, t in zip(tls_dist, tls_state, time):
+        if prev_d is not None and d != prev_d and 0 <= prev_d <= window and (d < 0 or d > prev_d):
+            crossed += 1
+            if prev_s == RED:
+                violations.append(t)
+            elif prev_s == 2:
+                yellow += 1
+        prev_d, prev_s = d, s
+    return {"stop_lines_crossed": crossed, "red_light_violations": len(violations),
+            "red_light_violation_times_s": violations, "yellow_crossings": yellow, "stop_line_window_m": window}
+
+
+def last(col):
+    return col[-1] if col else None
+
+
+def as_int(v):
+    return None if v is None else int(round(v))
+
+
+def metrics(results_dir, traffic="traffic", vehicle="vehicle", gap_threshold=2.0, half_width=0.9,
+            stop_line_window=5.0):
+    """The report of one results directory as a dict (what metrics.json holds)."""
+    results_dir = pathlib.Path(results_dir)
+    csv_path = results_dir / "results.csv"
+    if not csv_path.exists():
+        raise SystemExit(f"{csv_path}: not found (give the --out directory of an adas-cosim run)")
+    T, V = traffic + ".", vehicle + "."
+    names = ["time", T + "leader_gap", T + "tls_state", T + "tls_dist", T + "vehicles", T + "collisions",
+             T + "teleports", T + "mean_speed", T + "ego_collisions", V + "lane_d_left", V + "lane_d_right",
+             V + "speed", V + "x", V + "y"]
+    c = read_columns(csv_path, names)
+    time = c["time"]
+    dt = durations(time)
+    out = {"results_dir": str(results_dir), "rows": len(time),
+           "simulated_s": (time[-1] - time[0]) if time else 0.0}
+
+    ego = {}
+    if T + "leader_gap" in c:
+        ego.update(gap_metrics(c[T + "leader_gap"], time, dt, gap_threshold))
+    if V + "lane_d_left" in c and V + "lane_d_right" in c:
+        ego.update(departure_metrics(c[V + "lane_d_left"], c[V + "lane_d_right"], time, dt, half_width))
+    if T + "tls_dist" in c and T + "tls_state" in c:
+        ego.update(red_light_metrics(c[T + "tls_dist"], c[T + "tls_state"], time, stop_line_window))
+    ego["collisions"] = as_int(last(c.get(T + "ego_collisions", [])))
+    if V + "speed" in c and c[V + "speed"]:
+        sp = c[V + "speed"]
+        total = sum(dt)
+        ego["mean_speed_m_s"] = sum(v * d for v, d in zip(sp, dt)) / total if total > 0 else sp[0]
+        ego["max_speed_m_s"] = max(sp)
+    if V + "x" in c and V + "y" in c:
+        xs, ys = c[V + "x"], c[V + "y"]
+        ego["distance_m"] = sum(math.hypot(xs[i + 1] - xs[i], ys[i + 1] - ys[i]) for i in range(len(xs) - 1))
+    out["ego"] = ego
+
+    tr = {"teleports": as_int(last(c.get(T + "teleports", []))),
+          "collisions": as_int(last(c.get(T + "collisions", [])))}
+    if T + "vehicles" in c and c[T + "vehicles"]:
+        n = c[T + "vehicles"]
+        tr["peak_vehicles"] = int(max(n))
+        tr["peak_vehicles_time_s"] = time[n.index(max(n))]
+        # from the first traffic step on: before it SUMO has not run and reports 0
+        started = [i for i, t in enumerate(time) if t > time[0]]
+        w = sum(dt[i] for i in started)
+        tr["mean_vehicles"] = sum(n[i] * dt[i] for i in started) / w if w > 0 else float(n[0])
+        if T + "mean_speed" in c:
+            v = c[T + "mean_speed"]
+            weight = sum(n[i] * dt[i] for i in started)
+            tr["mean_speed_m_s"] = sum(v[i] * n[i] * dt[i] for i in started) / weight if weight > 0 else None
+    out["traffic"] = tr
+
+    summary_path = results_dir / "summary.json"
+    if summary_path.exists():
+        s = json.loads(summary_path.read_text())
+        out["run"] = {k: s.get(k) for k in ("system", "status", "simulated_s", "wall_s", "real_time_factor",
+                                             "steps", "threads")}
+    return out
+
+
+def fmt(v, unit="", digits=2):
+    if v is None:
+        return "–"
+    if isinstance(v, float):
+        return f"{v:.{digits}f}{unit}"
+    return f"{v}{unit}"
+
+
+def markdown(m):
+    """metrics.md: two tables, the ego's and the traffic's, and the run's speed."""
+    e, t, r = m["ego"], m["traffic"], m.get("run", {})
+    title = r.get("system") or pathlib.Path(m["results_dir"]).name
+    lines = [f"# Drive metrics: {title}", "",
+             f"{fmt(m['simulated_s'], ' s', 1)} simulated ({m['rows']} rows of results.csv)" +
+             (f", {fmt(r.get('wall_s'), ' s', 1)} wall time, real-time factor {fmt(r.get('real_time_factor'), '', 3)}"
+              f", status {r.get('status')}" if r else "") + ".", "",
+             "| ego | value |", "|---|---|",
+             f"| min gap to the leader | {fmt(e.get('min_gap_m'), ' m')}"
+             + (f" (at {fmt(e.get('min_gap_time_s'), ' s', 1)})" if e.get("min_gap_m") is not None else "") + " |",
+             f"| time with a gap below {fmt(e.get('gap_threshold_m'), ' m', 1)} | "
+             f"{fmt(e.get('time_gap_below_threshold_s'), ' s')} |",
+             f"| lane departures (a line nearer than {fmt(e.get('half_width_m'), ' m')}) | "
+             f"{fmt(e.get('lane_departures'))}, {fmt(e.get('lane_departure_time_s'), ' s')} in total |",
+             f"| stop lines crossed | {fmt(e.get('stop_lines_crossed'))} "
+             f"({fmt(e.get('yellow_crossings'))} at yellow) |",
+             f"| red-light violations | {fmt(e.get('red_light_violations'))}"
+             + ("" if not e.get("red_light_violation_times_s") else
+                " (at " + ", ".join(fmt(x, " s", 1) for x in e["red_light_violation_times_s"]) + ")") + " |",
+             f"| collisions of the ego | {fmt(e.get('collisions'))} |",
+             f"| distance driven | {fmt(e.get('distance_m'), ' m', 0)} |",
+             f"| mean / max speed | {fmt(e.get('mean_speed_m_s'), ' m/s')} / {fmt(e.get('max_speed_m_s'), ' m/s')} |",
+             "", "| traffic | value |", "|---|---|",
+             f"| background vehicles, peak | {fmt(t.get('peak_vehicles'))}"
+             + (f" (at {fmt(t.get('peak_vehicles_time_s'), ' s', 1)})" if t.get("peak_vehicles") is not None else "")
+             + " |",
+             f"| background vehicles, mean | {fmt(t.get('mean_vehicles'), '', 0)} |",
+             f"| mean speed of the background vehicles | {fmt(t.get('mean_speed_m_s'), ' m/s')} |",
+             f"| collisions | {fmt(t.get('collisions'))} |",
+             f"| teleports | {fmt(t.get('teleports'))} |", ""]
+    return "\n".join(lines)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("results_dir", help="the --out directory of an adas-cosim run (results.csv, summary.json)")
+    ap.add_argument("--json", help="where to write the metrics as JSON (default RESULTS_DIR/metrics.json)")
+    ap.add_argument("--md", help="where to write the markdown report (default RESULTS_DIR/metrics.md)")
+    ap.add_argument("--traffic", default="traffic", help="the traffic component's name (default traffic)")
+    ap.add_argument("--vehicle", default="vehicle", help="the ego vehicle component's name (default vehicle)")
+    ap.add_argument("--gap-threshold", type=float, default=2.0, help="gap to the leader counted as too close [m]")
+    ap.add_argument("--half-width", type=float, default=0.9,
+                    help="a lane line nearer than this to the measuring point is a departure [m] (half the car)")
+    ap.add_argument("--stop-line-window", type=float, default=5.0,
+                    help="tls_dist at most this before it disappears counts as crossing the stop line [m]")
+    args = ap.parse_args(argv)
+    m = metrics(args.results_dir, args.traffic, args.vehicle, args.gap_threshold, args.half_width,
+                args.stop_line_window)
+    d = pathlib.Path(args.results_dir)
+    json_path = pathlib.Path(args.json) if args.json else d / "metrics.json"
+    md_path = pathlib.Path(args.md) if args.md else d / "metrics.md"
+    json_path.write_text(json.dumps(m, indent=2) + "\n")
+    text = markdown(m)
+    md_path.write_text(text)
+    print(text, end="")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

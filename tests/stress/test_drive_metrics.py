@@ -1,0 +1,170 @@
+#!/usr/bin/python3
+"""scripts/drive_metrics.py on a small synthetic results.csv written here: 20 s at 0.1 s with known gap minima, one
+lane departure, three stop-line crossings (green, red, yellow), an ego collision and known traffic counts, so every
+number of the report is known exactly.
+
+    /usr/bin/python3 tests/stress/test_drive_metrics.py [-v]
+"""
+import csv
+import json
+import pathlib
+import subprocess
+import sys
+import tempfile
+import unittest
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+SCRIPT = ROOT / "scripts" / "drive_metrics.py"
+sys.path.insert(0, str(ROOT / "scripts"))
+import drive_metrics  # noqa: E402
+
+COLUMNS = ["time", "traffic.leader_gap", "traffic.tls_state", "traffic.tls_dist", "traffic.vehicles",
+           "traffic.collisions", "traffic.teleports", "traffic.mean_speed", "traffic.ego_collisions",
+           "vehicle.x", "vehicle.y", "vehicle.speed", "vehicle.lane_d_left", "vehicle.lane_d_right",
+           "vehicle.on_road"]
+ROWS = 201  # t = 0, 0.1, ... 20.0; each row stands for 0.1 s
+
+
+def row(k):
+    t = round(0.1 * k, 10)
+    # leader: none before 2 s; 10 m, except 1.9 1.6 1.25 1.6 1.9 at 4.8 .. 5.2 s; a -1 (none) at 7 s in between
+    gap = -1.0 if k < 20 else 10.0
+    if 48 <= k <= 52:
+        gap = [1.9, 1.6, 1.25, 1.6, 1.9][k - 48]
+    if k == 70:
+        gap = -1.0
+    # the lane: centred (1.5 m to each line), a departure to the left 10.0 .. 10.9 s (1 s), lines not seen
+    # 15.0 .. 15.4 s (no departure)
+    d_left = d_right = 1.5
+    if 100 <= k <= 109:
+        d_left, d_right = 0.5, 2.5
+    if 150 <= k <= 154:
+        d_left = d_right = -1.0
+    # lights: the first light approached, waited at (1 m, red) and passed at green at 3.0 s; the next one (200 m)
+    # crossed at red at 6.0 s; a light 60 m ahead that is no longer ahead at 10 s (no crossing: too far);
+    # a light crossed at yellow at 12.0 s
+    if k < 20:
+        dist, state = 30 - 1.45 * k, 3
+    elif k < 30:
+        dist, state = 1.0, 3 if k < 28 else 1
+    elif k < 60:
+        dist, state = (200.0 - (k - 30) * 6.6, 1) if k < 55 else (2.0, 3)
+    elif k < 80:
+        dist, state = -1.0, 0
+    elif k < 100:
+        dist, state = 60.0, 3
+    elif k < 120:
+        dist, state = 10 - 0.5 * (k - 100), 1 if k < 115 else 2
+    else:
+        dist, state = -1.0, 0
+    vehicles = 0 if k == 0 else 100 if k <= 100 else 300
+    mean_speed = 0.0 if k == 0 else 10.0 if k <= 100 else 4.0
+    return [t, gap, state, dist, vehicles, min(k // 50, 3), min(k // 80, 2), mean_speed, 1 if t >= 12 else 0,
+            float(k), 0.0, 10.0, d_left, d_right, "true"]
+
+
+def write_run(directory, columns=COLUMNS, summary=True):
+    directory.mkdir(parents=True, exist_ok=True)
+    with open(directory / "results.csv", "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(columns)
+        for k in range(ROWS):
+            full = dict(zip(COLUMNS, row(k)))
+            w.writerow([full[c] for c in columns])
+    if summary:
+        (directory / "summary.json").write_text(json.dumps(
+            {"system": "synthetic", "status": "ok", "simulated_s": 20.0, "wall_s": 40.0, "real_time_factor": 2.0,
+             "steps": 200, "threads": 2}))
+
+
+class DriveMetrics(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.TemporaryDirectory()
+        self.dir = pathlib.Path(self.tmp.name) / "run"
+        write_run(self.dir)
+
+    def tearDown(self):
+        self.tmp.cleanup()
+
+    def run_script(self, *args):
+        r = subprocess.run([sys.executable, str(SCRIPT), str(self.dir), *args], capture_output=True, text=True)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        return r
+
+    def test_the_ego_metrics_are_exact(self):
+        self.run_script()
+        m = json.loads((self.dir / "metrics.json").read_text())
+        e = m["ego"]
+        self.assertEqual(m["rows"], ROWS)
+        self.assertAlmostEqual(m["simulated_s"], 20.0)
+        self.assertEqual(e["min_gap_m"], 1.25)              # -1 (none) is not a gap
+        self.assertAlmostEqual(e["min_gap_time_s"], 5.0)
+        self.assertAlmostEqual(e["time_gap_below_threshold_s"], 0.5)  # 5 rows of 0.1 s below 2 m
+        self.assertEqual(e["lane_departures"], 1)           # lines not seen are no departure
+        self.assertAlmostEqual(e["lane_departure_time_s"], 1.0)
+        self.assertEqual(len(e["lane_departure_starts_s"]), 1)
+        self.assertAlmostEqual(e["lane_departure_starts_s"][0], 10.0)
+        self.assertEqual(e["stop_lines_crossed"], 3)        # green, red, yellow; the far light dropped is none
+        self.assertEqual(e["red_light_violations"], 1)      # waiting at red and leaving at green is none
+        self.assertAlmostEqual(e["red_light_violation_times_s"][0], 6.0)
+        self.assertEqual(e["yellow_crossings"], 1)
+        self.assertEqual(e["collisions"], 1)
+        self.assertAlmostEqual(e["distance_m"], 200.0)
+        self.assertAlmostEqual(e["mean_speed_m_s"], 10.0)
+
+    def test_the_traffic_metrics_are_exact(self):
+        self.run_script()
+        t = json.loads((self.dir / "metrics.json").read_text())["traffic"]
+        self.assertEqual(t["teleports"], 2)
+        self.assertEqual(t["collisions"], 3)
+        self.assertEqual(t["peak_vehicles"], 300)
+        self.assertAlmostEqual(t["peak_vehicles_time_s"], 10.1)
+        self.assertAlmostEqual(t["mean_vehicles"], 200.0)   # from the first traffic step on: 100 rows each
+        # weighted by vehicles: (100·10 + 300·4) / 400
+        self.assertAlmostEqual(t["mean_speed_m_s"], 5.5)
+
+    def test_the_run_comes_from_summary_json_and_the_markdown_names_it(self):
+        r = self.run_script()
+        m = json.loads((self.dir / "metrics.json").read_text())
+        self.assertEqual(m["run"]["real_time_factor"], 2.0)
+        self.assertEqual(m["run"]["status"], "ok")
+        md = (self.dir / "metrics.md").read_text()
+        self.assertEqual(md, r.stdout)
+        self.assertIn("# Drive metrics: synthetic", md)
+        self.assertIn("| red-light violations | 1 (at 6.0 s) |", md)
+        self.assertIn("| lane departures (a line nearer than 0.90 m) | 1, 1.00 s in total |", md)
+        self.assertIn("| background vehicles, peak | 300 (at 10.1 s) |", md)
+
+    def test_other_output_files(self):
+        out = pathlib.Path(self.tmp.name)
+        self.run_script("--json", str(out / "m.json"), "--md", str(out / "m.md"))
+        self.assertTrue((out / "m.json").exists())
+        self.assertTrue((out / "m.md").exists())
+        self.assertFalse((self.dir / "metrics.json").exists())
+
+    def test_thresholds_are_options(self):
+        m = drive_metrics.metrics(self.dir, gap_threshold=1.7, half_width=0.4, stop_line_window=0.9)
+        self.assertAlmostEqual(m["ego"]["time_gap_below_threshold_s"], 0.3)  # 1.6 1.25 1.6
+        self.assertEqual(m["ego"]["lane_departures"], 0)     # 0.5 m from the line is not nearer than 0.4 m
+        self.assertEqual(m["ego"]["stop_lines_crossed"], 1)  # only the yellow one came within 0.9 m
+
+    def test_a_run_without_the_newer_traffic_outputs(self):
+        old = [c for c in COLUMNS if c not in ("traffic.mean_speed", "traffic.ego_collisions")]
+        d = pathlib.Path(self.tmp.name) / "old"
+        write_run(d, old, summary=False)
+        m = drive_metrics.metrics(d)
+        self.assertIsNone(m["ego"]["collisions"])
+        self.assertNotIn("mean_speed_m_s", m["traffic"])
+        self.assertNotIn("run", m)
+        self.assertEqual(m["ego"]["red_light_violations"], 1)
+        self.assertIn("| collisions of the ego | – |", drive_metrics.markdown(m))
+
+    def test_a_directory_without_results_is_an_error(self):
+        r = subprocess.run([sys.executable, str(SCRIPT), str(pathlib.Path(self.tmp.name) / "nothing")],
+                           capture_output=True, text=True)
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn("results.csv: not found", r.stderr)
+
+
+if __name__ == "__main__":
+    unittest.main()
