@@ -214,6 +214,33 @@ TEST(Execution, MultiRatePublishesAtTheEndOfTheSlowStep)
     EXPECT_EQ(ex.model().slaves[0].stats.steps, 20u);
 }
 
+TEST(Execution, ASlowAsynchronousStepRunsOnAcrossBaseStepsAndPublishesAtItsEnd)
+{
+    temp_dir d;
+    ssd_builder b;
+    b.component("clock", "clock").component("slow", "async_integrator", 5);
+    b.connect("clock.time", "slow.u");
+    b.stop = 0.2;
+    auto sys = ssp::load_system_structure(b.write(d));
+    master::execution ex(sys, {});
+    const auto x = ex.add_probe("slow.x");
+    ex.initialize();
+    const auto& slow = *ex.model().slaves[1].fmu;
+    ASSERT_TRUE(slow.asynchronous());
+    const double h = 0.01;
+    for (int k = 1; k <= 20; ++k) {
+        ex.step();
+        // started at k-1 = 0, 5, 10, 15; collected in the base step before its result is published (k = 5, 10, ...):
+        // in between the master has not waited for it
+        EXPECT_EQ(slow.step_pending(), k % 5 != 0) << "k=" << k;
+        const int done = k / 5;
+        double expect = 0;
+        for (int j = 0; j < done; ++j) expect += 5 * h * (5 * j * h);
+        EXPECT_NEAR(ex.real(x), expect, 1e-12) << "k=" << k;
+    }
+    EXPECT_EQ(ex.model().slaves[1].stats.steps, 4u);
+}
+
 namespace {
 ssd_builder wide_system()
 {

@@ -71,6 +71,10 @@ public:
         if (!start_step(t, h)) wait_step();
     }
     void cancel_step();
+    /// True between a start_step() that answered fmi2Pending and the wait_step() that collects it.
+    bool step_pending() const noexcept { return pending_; }
+    /// For a pending step: true once the FMU has called stepFinished (wait_step() will not block).
+    bool step_finished() const noexcept { return step_done_.load(std::memory_order_acquire) != 0; }
 
     void terminate();
     void reset();
