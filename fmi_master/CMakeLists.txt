@@ -31,7 +31,7 @@ target_link_libraries(adas-cosim PRIVATE adas_master CLI11::CLI11 nlohmann_json:
 # `cmake --install` copies them next to the installed binary.
 target_compile_definitions(adas-cosim PRIVATE ADAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set(report_scripts)
-foreach(script report.py plot_results.py task_trace.py)
+foreach(script report.py plot_results.py task_trace.py drive_metrics.py)
   set(link ${PROJECT_BINARY_DIR}/share/adas-cosim/${script})
   add_custom_command(OUTPUT ${link}
     COMMAND ${CMAKE_COMMAND} -E make_directory ${PROJECT_BINARY_DIR}/share/adas-cosim

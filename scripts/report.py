@@ -21,6 +21,7 @@ import sys
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
 import plot_results  # noqa: E402  (the results.csv reader and the overview plot)
 import task_trace  # noqa: E402  (the OSEK task-trace reader)
+import drive_metrics  # noqa: E402  (ego and traffic events: gaps, departures, red lights, collisions)
 
 # The overview plot.png: these variables in this order, those present, at most 12 panels.
 OVERVIEW = ["speed", "engine_rpm", "gear", "gear_cmd", "clutch_released", "lane_d_left", "lane_d_right", "steer_adas",
@@ -323,6 +324,30 @@ def key_numbers(run):
     return out
 
 
+EVENT_ROWS = [("ego: min gap to the leader [m]", ("ego", "min_gap_m")),
+              ("ego: lane departures", ("ego", "lane_departures")),
+              ("ego: red-light violations", ("ego", "red_light_violations")),
+              ("ego: collisions", ("ego", "collisions")),
+              ("traffic: peak vehicles", ("traffic", "peak_vehicles")),
+              ("traffic: mean speed [m/s]", ("traffic", "mean_speed_m_s")),
+              ("traffic: collisions", ("traffic", "collisions")),
+              ("traffic: teleports", ("traffic", "teleports"))]
+
+
+def drive_events(runs):
+    """drive_metrics.metrics() of every run that has a traffic component, else None for it; [] when none has."""
+    events = []
+    for r in runs:
+        try:
+            gap, lane = r.find("leader_gap"), r.find("lane_d_left")
+            events.append(drive_metrics.metrics(r.path, traffic=gap.split(".")[0], vehicle=lane.split(".")[0])
+                          if gap and lane else None)
+        except (SystemExit, KeyError, ValueError) as e:
+            notice(f"{r.label}: no drive events ({e})")
+            events.append(None)
+    return events if any(events) else []
+
+
 def write_markdown(out_dir, runs, traces, figures):
     lines = ["# Report: " + ", ".join(r.label for r in runs), "",
              "Written by `adas-cosim report` (docs/report.md) from:", ""]
@@ -337,6 +362,12 @@ def write_markdown(out_dir, runs, traces, figures):
     lines.append("|---|" + "---|" * len(runs))
     for h in heads:
         lines.append(f"| {h} | " + " | ".join(fmt(dict(t).get(h)) for t in table) + " |")
+    events = drive_events(runs)
+    if events:
+        lines += ["", "## Drive events (scripts/drive_metrics.py, docs/stress.md)", "",
+                  "| | " + " | ".join(r.label for r in runs) + " |", "|---|" + "---|" * len(runs)]
+        for name, key in EVENT_ROWS:
+            lines.append(f"| {name} | " + " | ".join(fmt(e and e[key[0]].get(key[1])) for e in events) + " |")
     if traces:
         lines += ["", "## OSEK tasks (from the task traces)", "",
                   "| run | vECU | task | jobs | exec mean [µs] | exec max [µs] | response max [µs] | period [µs] |",

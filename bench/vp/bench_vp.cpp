@@ -90,12 +90,12 @@ std::uint64_t instructions_to_exit(const std::string& fw)
 }
 
 /// Wall seconds of one qemu-system-arm run of `fw` (best of `repeat`), or < 0 if it failed.
-double run_qemu(const std::string& qemu, const std::string& fw, int repeat, std::string& output)
+double run_qemu(const std::string& qemu, const std::string& fw, int repeat, std::string& output, const std::string& extra = "")
 {
     double best = -1;
     for (int r = 0; r < repeat; ++r) {
         const std::string cmd = "QEMU_AUDIO_DRV=none " + qemu + " -M versatilepb -cpu cortex-a15 -m 128M -nographic -nodefaults " +
-                                "-no-reboot -semihosting -serial stdio -kernel " + firmware(fw) + " 2>/dev/null";
+                                "-no-reboot -semihosting -serial stdio " + extra + " -kernel " + firmware(fw) + " 2>/dev/null";
         const auto t0 = std::chrono::steady_clock::now();
         FILE* p = ::popen(cmd.c_str(), "r");
         if (!p) return -1;
@@ -282,32 +282,47 @@ int main(int argc, char** argv)
         std::fprintf(stderr, "\n(qemu-system-arm reference skipped%s)\n", qemu_ref ? ": qemu-system-arm not found" : "");
         ref["skipped"] = true;
     } else {
+        // Two references: QEMU running free (no instruction counting, TBs chained), and QEMU with -icount shift=0,
+        // which counts every instruction as one cycle as the VP does (deterministic time, exact budgets).
         std::fprintf(stderr, "\n## qemu-system-arm -M versatilepb -cpu cortex-a15 (same ELFs, semihosting exit)\n\n"
-                             "| firmware | instructions (long − short) | QEMU [s] | QEMU MIPS | VP MIPS (1 vECU, 1 ms) |\n|---|---|---|---|---|\n");
+                             "| firmware | instructions (long − short) | QEMU [s] | QEMU MIPS | QEMU -icount [s] | QEMU -icount MIPS | VP MIPS (1 vECU, 1 ms) |\n"
+                             "|---|---|---|---|---|---|---|\n");
         for (const auto& w : workloads) {
             const std::uint64_t n_long = instructions_to_exit(w.qemu_long), n_short = instructions_to_exit(w.firmware + "_short");
-            std::string out_long, out_short;
-            const double t_long = run_qemu(qemu, w.qemu_long, repeat, out_long), t_short = run_qemu(qemu, w.firmware + "_short", repeat, out_short);
+            const double dn = static_cast<double>(n_long - n_short);
             json r;
             r["firmware_long"] = w.qemu_long;
             r["firmware_short"] = w.firmware + "_short";
             r["instructions_long"] = n_long;
             r["instructions_short"] = n_short;
-            if (t_long < 0 || t_short < 0) {
-                r["error"] = "qemu-system-arm run failed";
-                std::fprintf(stderr, "| %s | – | failed | – | – |\n", w.name.c_str());
-            } else {
-                const double dn = static_cast<double>(n_long - n_short), dt = std::max(t_long - t_short, 1e-6);
-                double vp_mips = 0;
-                for (const auto& s : sweep)
-                    if (s["firmware"] == w.name && s["vecus"] == 1 && s["quantum_us"] == 1000) vp_mips = s["mips_total"];
-                r["qemu_wall_long_s"] = t_long;
-                r["qemu_wall_short_s"] = t_short;
-                r["qemu_mips"] = dn / dt / 1e6;
-                r["vp_mips"] = vp_mips;
-                r["output_matches"] = out_long.find(w.firmware == "bench_compute" ? "bench_compute:" : "bench_mixed:") != std::string::npos;
-                std::fprintf(stderr, "| %s | %.0f | %.3f | %.0f | %.0f |\n", w.name.c_str(), dn, dt, dn / dt / 1e6, vp_mips);
-            }
+            double vp_mips = 0;
+            for (const auto& s : sweep)
+                if (s["firmware"] == w.name && s["vecus"] == 1 && s["quantum_us"] == 1000) vp_mips = s["mips_total"];
+            r["vp_mips"] = vp_mips;
+            // Seconds per (long − short) instructions of one QEMU mode, or < 0; fills `into`.
+            auto measure = [&](const std::string& extra, json& into) {
+                std::string out_long, out_short;
+                const double t_long = run_qemu(qemu, w.qemu_long, repeat, out_long, extra);
+                const double t_short = run_qemu(qemu, w.firmware + "_short", repeat, out_short, extra);
+                if (t_long < 0 || t_short < 0) {
+                    into["error"] = "qemu-system-arm run failed";
+                    return -1.0;
+                }
+                const double dt = std::max(t_long - t_short, 1e-6);
+                into["qemu_wall_long_s"] = t_long;
+                into["qemu_wall_short_s"] = t_short;
+                into["qemu_mips"] = dn / dt / 1e6;
+                into["output_matches"] =
+                    out_long.find(w.firmware == "bench_compute" ? "bench_compute:" : "bench_mixed:") != std::string::npos;
+                return dt;
+            };
+            json icount;
+            icount["qemu_args"] = "-icount shift=0,sleep=off";
+            const double dt = measure("", r), dt_icount = measure("-icount shift=0,sleep=off", icount);
+            r["icount"] = icount;
+            auto cell = [](double t, double mips) { return t < 0 ? std::string("failed | –") : std::to_string(t).substr(0, 5) + " | " + std::to_string(static_cast<long>(mips)); };
+            std::fprintf(stderr, "| %s | %.0f | %s | %s | %.0f |\n", w.name.c_str(), dn, cell(dt, dn / dt / 1e6).c_str(),
+                         cell(dt_icount, dn / dt_icount / 1e6).c_str(), vp_mips);
             ref[w.name] = r;
         }
     }

@@ -129,6 +129,16 @@ TEST(Report, OneRunGivesThePaperFiguresAndItsNumbers)
         ASSERT_EQ(cells.size(), 1u) << row << "\n" << md;
         EXPECT_GT(std::stod(cells[0]), 0.0) << row;
     }
+    // The drive events (drive_metrics.py) of the run: the ego's min gap is the smallest leader_gap seen (-1: none).
+    const auto& gaps = csv.at("traffic.leader_gap");
+    double min_gap = -1;
+    for (double g : gaps)
+        if (g >= 0 && (min_gap < 0 || g < min_gap)) min_gap = g;
+    const auto gap_cells = table_row(md, "ego: min gap to the leader [m]");
+    ASSERT_EQ(gap_cells.size(), 1u) << md;
+    if (min_gap < 0) EXPECT_EQ(gap_cells[0], "-");
+    else EXPECT_NEAR(std::stod(gap_cells[0]), min_gap, 0.005 * min_gap + 0.006); // 3 significant digits
+    EXPECT_EQ(table_row(md, "ego: collisions").size(), 1u) << md;
 }
 
 TEST(Report, TwoRunsAreOverlaidWithTheirLabels)
