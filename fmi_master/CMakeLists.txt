@@ -24,8 +24,22 @@ add_library(adas_master STATIC
   src/drive_component.cpp)
 target_link_libraries(adas_master PUBLIC adas_fmi adas_ssp Threads::Threads PRIVATE nlohmann_json::nlohmann_json)
 
-add_executable(adas-cosim cli/main.cpp cli/sweep.cpp cli/child_process.cpp cli/report.cpp)
-target_link_libraries(adas-cosim PRIVATE adas_master CLI11::CLI11 nlohmann_json::nlohmann_json)
+# adas_live: the browser live view (civetweb HTTP + WebSocket server, the frame observer, the road map); docs/live.md.
+add_library(adas_live STATIC src/live_server.cpp src/live_view.cpp src/road_map.cpp)
+target_link_libraries(adas_live PUBLIC adas_master civetweb::civetweb PRIVATE pugixml::pugixml nlohmann_json::nlohmann_json)
+
+add_executable(adas-cosim cli/main.cpp cli/sweep.cpp cli/child_process.cpp cli/report.cpp cli/live.cpp)
+target_link_libraries(adas-cosim PRIVATE adas_master adas_live CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_compile_definitions(adas-cosim PRIVATE ADAS_SUMO_NETS_DIR="${PROJECT_BINARY_DIR}/sumo_nets")
+# The live view's page: build/share/adas-cosim/live links to fmi_master/live/www (an edited page counts at once).
+set(live_link ${PROJECT_BINARY_DIR}/share/adas-cosim/live)
+add_custom_command(OUTPUT ${live_link}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${PROJECT_BINARY_DIR}/share/adas-cosim
+  COMMAND ${CMAKE_COMMAND} -E create_symlink ${CMAKE_CURRENT_SOURCE_DIR}/live/www ${live_link}
+  COMMENT "share/adas-cosim/live")
+add_custom_target(adas_live_assets DEPENDS ${live_link})
+add_dependencies(adas-cosim adas_live_assets)
+install(DIRECTORY live/www/ DESTINATION share/adas-cosim/live)
 # `adas-cosim report` runs scripts/report.py (and the scripts it imports) from <bin>/../share/adas-cosim/ first, the
 # source tree second. In the build tree they are symbolic links to scripts/, so an edited script counts at once;
 # `cmake --install` copies them next to the installed binary.

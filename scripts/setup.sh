@@ -11,6 +11,7 @@ fi
 packages=(
   build-essential cmake ninja-build pkg-config git zip unzip
   libzip-dev libpugixml-dev nlohmann-json3-dev libcli11-dev
+  libcivetweb-dev  # the live view's HTTP + WebSocket server (adas-cosim run --live)
   libgtest-dev libgmock-dev
   python3 python3-matplotlib
   # traffic (SUMO with libsumo/libtraci), vehicle (ODE, Eigen)

@@ -18,6 +18,7 @@
 #include "adas/master/run.h"
 #include "adas/master/run_summary.h"
 #include "adas/ssp/system_structure.h"
+#include "live.h"
 #include "progress_bar.h"
 #include "sweep.h"
 #include "report.h"
@@ -45,9 +46,10 @@ struct run_args {
     unsigned decimation = 1;
     std::string replay;       ///< drive log to replay (driver component in replay mode)
     std::string record_drive; ///< drive log to record (driver component in record mode)
+    adas::cli::live_args live; ///< --live: the browser view (docs/live.md)
 };
 
-int run_command(const run_args& a)
+int run_command(run_args& a)
 {
     const auto system = adas::ssp::load_system_structure(a.system);
     adas::master::execution_options opt;
@@ -60,6 +62,10 @@ int run_command(const run_args& a)
         throw adas::error("--replay and --record-drive exclude each other: a drive is either replayed or recorded");
     if (!a.replay.empty()) opt.parameters = adas::master::drive_parameters(system, a.replay, false);
     if (!a.record_drive.empty()) opt.parameters = adas::master::drive_parameters(system, a.record_drive, true);
+    if (a.live.enabled()) {
+        const auto live = adas::cli::live_parameters(a.live, system);
+        opt.parameters.insert(opt.parameters.begin(), live.begin(), live.end());
+    }
     opt.parameters.insert(opt.parameters.end(), a.params.begin(), a.params.end());
     opt.record = a.record;
     opt.fmu_logging = a.fmu_log;
@@ -75,9 +81,12 @@ int run_command(const run_args& a)
     adas::master::realtime_pacer pacer(a.speed);
     adas::cli::progress_bar progress;
     std::vector<adas::master::observer*> observers{&csv};
-    if (a.realtime) observers.push_back(&pacer);
+    std::unique_ptr<adas::cli::live_session> live;
+    if (a.live.enabled()) live = std::make_unique<adas::cli::live_session>(a.live, system, opt.parameters, ex, pacer, &g_cancel);
+    if (live) observers.push_back(live->observer()); // before the pacer: a pause holds the run before pacing
+    if (a.realtime || live) observers.push_back(&pacer);
     if (!a.quiet && isatty(STDERR_FILENO)) observers.push_back(&progress);
-    if (a.realtime) summary.track(pacer);
+    if (a.realtime || live) summary.track(pacer);
     observers.push_back(&summary);
 
     std::signal(SIGINT, on_signal);
@@ -157,6 +166,7 @@ int main(int argc, char** argv)
     run->add_option("--record-drive", ra.record_drive, "Record the driver component's outputs at every step into a drive log");
     run->add_flag("--fmu-log", ra.fmu_log, "Turn on the FMUs' debug logging (loggingOn)");
     run->add_flag("-q,--quiet", ra.quiet, "No progress bar or final line");
+    adas::cli::add_live_options(run, ra.live);
 
     std::string fmu_path;
     auto* inspect = app.add_subcommand("inspect", "Print an FMU's model description and variables");

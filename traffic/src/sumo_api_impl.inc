@@ -234,6 +234,16 @@ public:
         select();
         return checked("vehicle.getAngle", [&] { return ::SUMO_NS::Vehicle::getAngle(id); });
     }
+    std::string vehicle_type(const std::string& id) override
+    {
+        select();
+        return checked("vehicle.getTypeID", [&] { return ::SUMO_NS::Vehicle::getTypeID(id); });
+    }
+    double vehicle_type_length(const std::string& type) override
+    {
+        select();
+        return checked("vehicletype.getLength", [&] { return ::SUMO_NS::VehicleType::getLength(type); });
+    }
 
 private:
     void select() const

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <numbers>
 #include <unordered_set>
@@ -331,6 +332,25 @@ double traffic_simulation::speed_limit_at(const ego_input& ego)
     } catch (const adas::error&) {
         return last_speed_limit_; // off the network: keep what was last known
     }
+}
+
+std::string traffic_simulation::vehicle_states()
+{
+    std::string out;
+    char buf[160];
+    for (const auto& id : api_->vehicle_ids()) {
+        if (options_.ego && id == options_.ego_id) continue;
+        const std::string type = api_->vehicle_type(id);
+        auto len = type_length_.find(type);
+        if (len == type_length_.end()) len = type_length_.emplace(type, api_->vehicle_type_length(type)).first;
+        const auto p = api_->position(id);
+        const int n = std::snprintf(buf, sizeof buf, ",%.2f,%.2f,%.3f,%.1f;", p.x, p.y,
+                                    yaw_from_sumo_angle(api_->angle(id)), len->second);
+        out += type;
+        out.append(buf, static_cast<std::size_t>(n));
+    }
+    if (!out.empty()) out.pop_back();
+    return out;
 }
 
 void traffic_simulation::read_outputs(const ego_input& ego)

@@ -41,6 +41,8 @@ public:
         v.bind("keep_route", p_.keep_route).parameter().description("moveToXY keepRoute");
         v.bind("leader_range", p_.leader_range).parameter().unit("m");
         v.bind("sumo_args", p_.sumo_args).parameter().description("more SUMO options");
+        v.bind("vehicle_states_period", p_.vehicle_states_period).parameter().unit("s")
+            .description("how often vehicle_states is refreshed; 0 never (the live view sets it)");
 
         v.bind("ego_x", ego_.x).input().unit("m");
         v.bind("ego_y", ego_.y).input().unit("m");
@@ -55,6 +57,7 @@ public:
         v.bind("vehicles", out_.vehicles).output();
         v.bind("collisions", out_.collisions).output();
         v.bind("teleports", out_.teleports).output();
+        v.bind("vehicle_states", vehicle_states_).local().description("background vehicles for the live view");
     }
 
     void instantiate(const fip::instance_info& info) override { resource_dir_ = info.resource_dir; }
@@ -82,6 +85,7 @@ public:
         sim_ = std::make_unique<traffic_simulation>(std::move(o));
         sim_->start(time(), ego_);
         out_ = sim_->outputs();
+        refresh_vehicle_states(time(), true);
         std::ostringstream what;
         what << "SUMO started: " << sim_->config().file.string() << ", " << to_string(sim_->options().backend)
              << ", seed " << p_.seed << ", scale " << p_.scale << ", step " << p_.step_length << " s";
@@ -92,6 +96,7 @@ public:
     {
         sim_->step(h, ego_);
         out_ = sim_->outputs();
+        refresh_vehicle_states(time(), false);
     }
 
     void terminate() override
@@ -115,9 +120,19 @@ public:
         p_ = parameters{};
         ego_ = ego_input{};
         out_ = traffic_outputs{};
+        vehicle_states_.clear();
+        next_states_ = {};
     }
 
 private:
+    /// The live view's list of vehicles, rebuilt only every vehicle_states_period (it costs SUMO calls per vehicle).
+    void refresh_vehicle_states(sim_time now, bool first)
+    {
+        if (!(p_.vehicle_states_period > 0) || (!first && now < next_states_)) return;
+        vehicle_states_ = sim_->vehicle_states();
+        next_states_ = now + from_seconds(p_.vehicle_states_period);
+    }
+
     std::filesystem::path resource_dir_;
     std::unique_ptr<traffic_simulation> sim_;
 
@@ -134,7 +149,10 @@ private:
         std::int32_t keep_route = 2;
         double leader_range = 250;
         std::string sumo_args;
+        double vehicle_states_period = 0;
     } p_;
+    std::string vehicle_states_;
+    sim_time next_states_{};
 
     ego_input ego_;
     traffic_outputs out_;

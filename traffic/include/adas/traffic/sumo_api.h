@@ -121,6 +121,10 @@ public:
     virtual double speed(const std::string& id) = 0;
     /// vehicle.getAngle [deg, 0 = north, clockwise].
     virtual double angle(const std::string& id) = 0;
+    /// vehicle.getTypeID.
+    virtual std::string vehicle_type(const std::string& id) = 0;
+    /// vehicletype.getLength [m].
+    virtual double vehicle_type_length(const std::string& type) = 0;
 };
 
 /// A not yet started sumo_api of the given kind.

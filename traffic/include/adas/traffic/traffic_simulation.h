@@ -95,6 +95,10 @@ public:
     void close() noexcept;
 
     const traffic_outputs& outputs() const noexcept { return out_; }
+    /// Every background vehicle now, for the live view (docs/live.md): records "type,x,y,yaw,length" joined by
+    /// ';', x/y the front bumper's centre in net coordinates [m, 2 decimals], yaw [rad, 0 = east, CCW, 3 decimals],
+    /// length of the vType [m]. The ego is left out. Costs three SUMO calls per vehicle: call it at a frame rate.
+    std::string vehicle_states();
     /// Simulated time of SUMO (start time plus the steps taken).
     sim_time time() const noexcept { return now_; }
     /// The configuration as checked.
@@ -124,6 +128,7 @@ private:
     traffic_options options_;
     sumo_config config_;
     std::unique_ptr<sumo_api> api_;
+    std::unordered_map<std::string, double> type_length_; ///< vehicle_states' cache of vType lengths
     sim_time now_{};
     traffic_outputs out_;
     std::vector<std::string> ego_route_;

@@ -1,0 +1,80 @@
+#pragma once
+/// The live view of a run: an observer that samples the execution at a wall-clock frame rate and publishes JSON
+/// frames through the live_server, and the controls (pause, resume, speed) that browsers send back.
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "adas/live/live_server.h"
+#include "adas/master/execution.h"
+#include "adas/master/observer.h"
+#include "adas/master/realtime_pacer.h"
+
+namespace adas::live {
+
+/// What browsers asked for, written by server threads, read by the co-simulation thread between steps.
+/// Messages (JSON text): {"cmd":"pause"}, {"cmd":"resume"}, {"cmd":"speed","value":S} with S > 0 simulated seconds
+/// per wall second, or 0 for as fast as possible. Anything else is counted as rejected and otherwise ignored.
+class live_control {
+public:
+    /// Parses one message; never throws.
+    void handle(const std::string& message);
+    /// True while a pause is requested.
+    bool paused() const { return paused_.load(); }
+    /// A speed requested since the last call, once.
+    std::optional<double> take_speed();
+    /// Messages that were not a known command.
+    std::uint64_t rejected() const { return rejected_.load(); }
+
+private:
+    std::atomic<bool> paused_{false};
+    std::atomic<bool> speed_pending_{false};
+    std::atomic<double> speed_{1.0};
+    std::atomic<std::uint64_t> rejected_{0};
+};
+
+/// How often and what the live view samples.
+struct live_view_options {
+    std::chrono::milliseconds frame_interval{40}; ///< wall time between frames (25 frames/s)
+    std::string vehicles_variable = "traffic.vehicle_states"; ///< String output with the background vehicles
+};
+
+/// Publishes a frame after the first step that ends at least one frame interval (wall time) after the previous
+/// frame, so the browser sees ~25 frames/s whatever the step size; while paused it keeps the co-simulation thread
+/// inside stepped() and publishes frames of the frozen state. Put it before the pacer in the observer list.
+///
+/// A frame: {"type":"frame", "frame":N, "state":"running"|"paused"|"finished"|"failed", "t":sim_s, "stop":s,
+/// "wall":s, "rtf":simulated/wall seconds since the previous frame, "speed":S (0: unpaced), "steps":N,
+/// "signals":{"component.variable": number, ...} (every recorded Real/Integer/Boolean probe),
+/// "vehicles":"<vehicles_variable's text>" (when the system has it), "error":"..." (state failed)}.
+class live_view : public master::observer {
+public:
+    /// Adds the probe of `options.vehicles_variable` when the execution has it (before initialisation).
+    live_view(master::execution& ex, live_server& server, live_control& control, master::realtime_pacer& pacer,
+              const std::atomic<bool>* cancel = nullptr, live_view_options options = {});
+    void started(const master::execution& ex) override;
+    void stepped(const master::execution& ex) override;
+    void finished(const master::execution& ex, const std::string& error) override;
+    /// Frames published so far.
+    std::uint64_t frames() const { return frame_; }
+
+private:
+    void publish(const master::execution& ex, const char* state, const std::string& error = {});
+    bool frame_due() const;
+
+    live_server& server_;
+    live_control& control_;
+    master::realtime_pacer& pacer_;
+    const std::atomic<bool>* cancel_;
+    live_view_options options_;
+    std::optional<master::probe> vehicles_;
+    std::uint64_t frame_ = 0;
+    std::chrono::steady_clock::time_point wall_start_, last_frame_wall_;
+    sim_time last_frame_sim_{};
+    std::string json_;
+};
+
+} // namespace adas::live

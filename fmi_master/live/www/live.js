@@ -1,0 +1,170 @@
+// adas-cosim live view: draws /net.json once, then every frame of the WebSocket /ws (docs/live.md has the format).
+'use strict';
+const canvas = document.getElementById('map');
+const ctx = canvas.getContext('2d');
+const $ = (id) => document.getElementById(id);
+
+let net = null;          // the road map: {bounds, lanes, junctions}
+let frame = null;        // the newest frame
+let scale = 4;           // pixels per metre
+let centre = [0, 0];     // world point at the canvas centre
+let fps = 0, frameTimes = [];
+let ws = null;
+
+const typeColours = { car: '#4f9de8', passenger: '#4f9de8', truck: '#c98a3c', trailer: '#c98a3c', bus: '#e5c13a',
+                      coach: '#e5c13a', motorcycle: '#b36ae0', bicycle: '#59c96b', delivery: '#e0704f' };
+function colourOf(type) {
+  for (const k in typeColours) if (type.toLowerCase().includes(k)) return typeColours[k];
+  let h = 0; for (const c of type) h = (h * 31 + c.charCodeAt(0)) % 360;
+  return `hsl(${h},55%,60%)`;
+}
+
+// A signal by variable name, from the first component that has it ("vp.steer_adas" before "adas.steer_adas").
+function sig(name, comps) {
+  if (!frame) return undefined;
+  const s = frame.signals;
+  for (const c of comps || []) if ((c + '.' + name) in s) return s[c + '.' + name];
+  for (const k in s) if (k.endsWith('.' + name)) return s[k];
+  return undefined;
+}
+
+// ---- drawing --------------------------------------------------------------------------------------------------
+function toScreen(x, y) { return [canvas.width / 2 + (x - centre[0]) * scale, canvas.height / 2 - (y - centre[1]) * scale]; }
+function polyline(s) { ctx.beginPath(); for (let i = 0; i < s.length; i += 2) { const [px, py] = toScreen(s[i], s[i + 1]); if (i === 0) ctx.moveTo(px, py); else ctx.lineTo(px, py); } }
+
+function drawNet() {
+  if (!net) return;
+  ctx.lineCap = 'butt'; ctx.lineJoin = 'round';
+  ctx.fillStyle = '#55585c';
+  for (const j of net.junctions) { if (j.s.length < 6) continue; polyline(j.s); ctx.closePath(); ctx.fill(); }
+  for (const l of net.lanes) { polyline(l.s); ctx.strokeStyle = '#dcdcdc'; ctx.lineWidth = l.w * scale; ctx.stroke(); }
+  for (const l of net.lanes) { polyline(l.s); ctx.strokeStyle = '#55585c'; ctx.lineWidth = Math.max(1, (l.w - 0.25) * scale); ctx.stroke(); }
+  ctx.strokeStyle = '#999'; ctx.lineWidth = 1; ctx.setLineDash([6, 8]);
+  for (const l of net.lanes) { polyline(l.s); ctx.stroke(); }
+  ctx.setLineDash([]);
+}
+
+// A box of length len and width w whose front centre is (x, y), heading yaw (rad, CCW from east).
+function drawBox(x, y, yaw, len, w, fill, stroke) {
+  const [px, py] = toScreen(x, y);
+  ctx.save(); ctx.translate(px, py); ctx.rotate(-yaw);
+  ctx.fillStyle = fill; ctx.fillRect(-len * scale, -w / 2 * scale, len * scale, w * scale);
+  if (stroke) { ctx.strokeStyle = stroke; ctx.lineWidth = 2; ctx.strokeRect(-len * scale, -w / 2 * scale, len * scale, w * scale); }
+  ctx.restore();
+}
+
+function drawVehicles() {
+  const text = frame && frame.vehicles;
+  const seen = new Set();
+  if (text) for (const rec of text.split(';')) {
+    const f = rec.split(','); if (f.length < 5) continue;
+    const c = colourOf(f[0]); seen.add(f[0]);
+    drawBox(+f[1], +f[2], +f[3], +f[4] || 4.5, (+f[4] || 4.5) > 7 ? 2.5 : 1.8, c);
+  }
+  $('legend').innerHTML = [...seen].sort().map((t) => `<span><i style="background:${colourOf(t)}"></i>${t}</span>`).join('') +
+    '<span><i style="background:#ff4d4d"></i>ego</span>';
+}
+
+function drawEgo() {
+  const x = sig('x', ['vehicle']), y = sig('y', ['vehicle']), yaw = sig('yaw', ['vehicle']);
+  if (x === undefined || y === undefined) return;
+  const h = yaw || 0;
+  // Ego: x, y is the centre of gravity; draw a 4.5 m x 1.8 m box around it.
+  drawBox(x + 2.25 * Math.cos(h), y + 2.25 * Math.sin(h), h, 4.5, 1.8, '#ff4d4d', '#fff');
+  // Lane boundaries as the lane sensor sees them: lines along the lane direction at lane_d_left / lane_d_right.
+  const road = h + (sig('veh_road_angle', ['vehicle']) || 0);
+  const dl = sig('lane_d_left', ['vehicle']), dr = sig('lane_d_right', ['vehicle']);
+  const ux = Math.cos(road), uy = Math.sin(road), nx = -uy, ny = ux;
+  ctx.lineWidth = 3;
+  for (const [d, side] of [[dl, 1], [dr, -1]]) {
+    if (d === undefined || d < 0) continue;
+    const ox = x + side * d * nx, oy = y + side * d * ny;
+    const a = toScreen(ox - 8 * ux, oy - 8 * uy), b = toScreen(ox + 25 * ux, oy + 25 * uy);
+    ctx.strokeStyle = side > 0 ? '#ffd23f' : '#3fe0ff';
+    ctx.beginPath(); ctx.moveTo(a[0], a[1]); ctx.lineTo(b[0], b[1]); ctx.stroke();
+  }
+  // The next traffic light on the ego's route, tls_dist ahead along the lane.
+  const tls = sig('tls_state', ['traffic']), td = sig('tls_dist', ['traffic']);
+  if (tls > 0 && td >= 0) {
+    const [px, py] = toScreen(x + td * ux, y + td * uy);
+    ctx.fillStyle = ['', '#2ecc40', '#ffdc00', '#ff4136'][tls] || '#888';
+    ctx.strokeStyle = '#000'; ctx.lineWidth = 2;
+    ctx.beginPath(); ctx.arc(px, py, Math.max(5, 1.5 * scale), 0, 2 * Math.PI); ctx.fill(); ctx.stroke();
+  }
+  if ($('follow').checked) centre = [x, y];
+}
+
+function draw() {
+  canvas.width = canvas.clientWidth; canvas.height = canvas.clientHeight;
+  ctx.clearRect(0, 0, canvas.width, canvas.height);
+  if (frame && $('follow').checked) { const x = sig('x', ['vehicle']), y = sig('y', ['vehicle']); if (x !== undefined) centre = [x, y]; }
+  drawNet();
+  if (frame) { drawVehicles(); drawEgo(); }
+  requestAnimationFrame(draw);
+}
+
+// ---- the panel -------------------------------------------------------------------------------------------------
+const fmt = (v, d = 1) => (v === undefined || v === null ? '–' : (+v).toFixed(d));
+const rows = [
+  ['sim time', () => fmt(frame.t, 2) + ' / ' + fmt(frame.stop, 0) + ' s'],
+  ['real-time factor', () => fmt(frame.rtf, 2) + (frame.speed > 0 ? ` (target ×${frame.speed})` : ' (unpaced)')],
+  ['frames', () => `${frame.frame} · ${fmt(fps, 1)} fps`],
+  ['speed', () => fmt(sig('speed', ['vehicle']) * 3.6, 1) + ' km/h'],
+  ['speed limit', () => fmt(sig('speed_limit', ['traffic']) * 3.6, 0) + ' km/h'],
+  ['engine', () => fmt(sig('engine_rpm', ['vehicle']), 0) + ' rpm'],
+  ['gear', () => { const g = sig('gear', ['vehicle']); return g === undefined ? '–' : g < 0 ? 'R' : g === 0 ? 'N' : String(g); }],
+  ['clutch', () => { const c = sig('clutch_released', ['vehicle']); return c === undefined ? '–' : c ? 'engaged' : 'shifting'; }],
+  ['throttle / brake', () => fmt(sig('throttle', ['driver']), 2) + ' / ' + fmt(sig('brake', ['driver']), 2)],
+  ['LKA steer', () => fmt((sig('steer_adas', ['vp', 'adas']) || 0) * 180 / Math.PI, 2) + '°' +
+                      (sig('adas_steer_active', ['vp', 'adas']) ? ' (active)' : '')],
+  ['LKA mode', () => ['off', 'keep centre', 'avoid departure'][sig('lka_mode', ['driver'])] || '–'],
+  ['lane left / right', () => fmt(sig('lane_d_left', ['vehicle']), 2) + ' / ' + fmt(sig('lane_d_right', ['vehicle']), 2) + ' m'],
+  ['traffic light', () => { const s = sig('tls_state', ['traffic']); return (['none', 'green', 'yellow', 'red'][s] || '–') +
+                                     (s > 0 ? ' in ' + fmt(sig('tls_dist', ['traffic']), 0) + ' m' : ''); }],
+  ['leader gap', () => { const g = sig('leader_gap', ['traffic']); return g === undefined ? '–' : g < 0 ? 'none' : fmt(g, 1) + ' m'; }],
+  ['vehicles', () => fmt(sig('vehicles', ['traffic']), 0)],
+];
+function updatePanel() {
+  if (!frame) return;
+  $('system').textContent = frame.system || 'adas-cosim';
+  $('state').textContent = frame.state + (frame.error ? ': ' + frame.error : '');
+  $('clock').textContent = 't = ' + fmt(frame.t, 2) + ' s';
+  let html = rows.map(([k, f]) => `<tr><td>${k}</td><td class="v">${f()}</td></tr>`).join('');
+  // Per-vECU load, whatever the vp FMU calls it (…mips…, …idle…).
+  for (const k of Object.keys(frame.signals).sort())
+    if (/mips|idle/i.test(k)) html += `<tr><td>${k}</td><td class="v">${fmt(frame.signals[k], 1)}</td></tr>`;
+  $('signals').innerHTML = html;
+  $('all').textContent = Object.keys(frame.signals).sort().map((k) => k.padEnd(34) + ' ' + fmt(frame.signals[k], 3)).join('\n');
+  $('pause').textContent = frame.state === 'paused' ? 'Resume' : 'Pause';
+  for (const b of document.querySelectorAll('button[data-speed]')) b.classList.toggle('on', +b.dataset.speed === frame.speed);
+}
+
+// ---- connection and controls -----------------------------------------------------------------------------------
+function send(msg) { if (ws && ws.readyState === WebSocket.OPEN) ws.send(JSON.stringify(msg)); }
+function connect() {
+  ws = new WebSocket(`ws://${location.host}/ws`);
+  ws.onmessage = (e) => {
+    frame = JSON.parse(e.data);
+    const now = performance.now(); frameTimes.push(now);
+    while (frameTimes.length && now - frameTimes[0] > 1000) frameTimes.shift();
+    fps = frameTimes.length;
+    updatePanel();
+  };
+  ws.onclose = () => { $('state').textContent = frame && frame.state !== 'running' ? frame.state + ' (disconnected)' : 'disconnected'; };
+}
+$('pause').onclick = () => send({ cmd: frame && frame.state === 'paused' ? 'resume' : 'pause' });
+for (const b of document.querySelectorAll('button[data-speed]')) b.onclick = () => send({ cmd: 'speed', value: +b.dataset.speed });
+$('zoom_in').onclick = () => { scale *= 1.5; };
+$('zoom_out').onclick = () => { scale /= 1.5; };
+canvas.addEventListener('wheel', (e) => { e.preventDefault(); scale *= e.deltaY < 0 ? 1.2 : 1 / 1.2; }, { passive: false });
+let drag = null;
+canvas.addEventListener('mousedown', (e) => { drag = [e.clientX, e.clientY]; $('follow').checked = false; });
+window.addEventListener('mouseup', () => { drag = null; });
+window.addEventListener('mousemove', (e) => { if (!drag) return; centre = [centre[0] - (e.clientX - drag[0]) / scale, centre[1] + (e.clientY - drag[1]) / scale]; drag = [e.clientX, e.clientY]; });
+window.addEventListener('keydown', (e) => { if (e.key === ' ') { e.preventDefault(); $('pause').click(); } });
+
+fetch('net.json').then((r) => r.json()).then((n) => {
+  net = n;
+  if (!frame) { const b = n.bounds; centre = [(b[0] + b[2]) / 2, (b[1] + b[3]) / 2]; }
+}).finally(connect);
+requestAnimationFrame(draw);
