@@ -6,8 +6,11 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <numbers>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <libsumo/libsumo.h>
@@ -360,4 +363,45 @@ TEST(Errors, AConfigurationSumoRejects)
         EXPECT_NE(m.find("bad.sumocfg"), std::string::npos) << m;
     }
     std::filesystem::remove_all(dir);
+}
+
+TEST(Outputs, VehicleStatesListEveryBackgroundVehicleAsSumoSeesIt)
+{
+    auto o = options();
+    o.ego_route = {"n1_4-n1_5", "n1_5-n1_6"};
+    traffic_simulation sim(o);
+    straight_ego ego{{201.5, 925.0, std::numbers::pi / 2, 7.5}};
+    sim.start(at_seconds(0), ego.in);
+    EXPECT_EQ(sim.vehicle_states(), ""); // no background traffic yet (scale 0), the ego left out
+    sim.api().add_route("car_route", {"n0_5-n1_5", "n1_5-n2_5"});
+    sim.api().add_vehicle("car", "car_route", "car", "0", "50", "8");
+    sim.api().add_vehicle("motorcycle", "car_route", "motorcycle", "0", "20", "5");
+    for (int k = 0; k < 50; ++k) {
+        sim.step(step20, ego.in);
+        ego.advance(0.02);
+    }
+    const std::string s = sim.vehicle_states();
+    std::map<std::string, std::vector<double>> by_type;
+    std::size_t start = 0;
+    while (start <= s.size()) {
+        const auto end = std::min(s.find(';', start), s.size());
+        std::istringstream rec(s.substr(start, end - start));
+        std::string type, field;
+        std::getline(rec, type, ',');
+        std::vector<double> v;
+        while (std::getline(rec, field, ',')) v.push_back(std::stod(field));
+        ASSERT_EQ(v.size(), 4u) << s;
+        by_type[type] = v;
+        start = end + 1;
+    }
+    ASSERT_EQ(by_type.size(), 2u) << s;
+    for (const char* id : {"car", "motorcycle"}) {
+        const auto& v = by_type.at(id); // the vType ids are the vehicle ids here
+        const auto p = libsumo::Vehicle::getPosition(id);
+        EXPECT_NEAR(v[0], p.x, 0.006);
+        EXPECT_NEAR(v[1], p.y, 0.006);
+        EXPECT_NEAR(v[2], yaw_from_sumo_angle(libsumo::Vehicle::getAngle(id)), 0.0006);
+        EXPECT_NEAR(v[3], libsumo::VehicleType::getLength(id), 0.06);
+    }
+    EXPECT_GT(by_type.at("car")[3], by_type.at("motorcycle")[3]);
 }
