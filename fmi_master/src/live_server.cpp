@@ -45,9 +45,11 @@ live_server::live_server(live_server_options options, message_handler on_message
                     " does not exist (build the target adas-cosim, which copies fmi_master/live/www there)");
     const std::string ports = options_.address + ":" + std::to_string(options_.port);
     // No document_root: with one, civetweb's mg_stop takes 2 s; on_request serves the assets itself.
+    // static_file_max_age 0: a browser reloads an edited page instead of caching it for civetweb's default hour.
     const char* config[] = {"listening_ports",      ports.c_str(),
                             "num_threads",          "4",
                             "websocket_timeout_ms", "3600000",
+                            "static_file_max_age",  "0",
                             nullptr};
     mg_callbacks callbacks{};
     ctx_ = mg_start(&callbacks, this, config);

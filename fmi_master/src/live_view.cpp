@@ -72,8 +72,10 @@ void live_view::finished(const master::execution& ex, const std::string& error)
 void live_view::publish(const master::execution& ex, const char* state, const std::string& error)
 {
     const auto now = clock::now();
-    const double wall_dt = std::chrono::duration<double>(now - last_frame_wall_).count();
-    const double sim_dt = to_seconds(ex.time() - last_frame_sim_);
+    // The real-time factor over about one second: per frame interval it jitters with every traffic step.
+    while (history_.size() > 1 && now - history_[1].first >= std::chrono::seconds(1)) history_.pop_front();
+    const double wall_dt = history_.empty() ? 0.0 : std::chrono::duration<double>(now - history_.front().first).count();
+    const double sim_dt = history_.empty() ? 0.0 : to_seconds(ex.time() - history_.front().second);
     nlohmann::json j;
     j["type"] = "frame";
     j["frame"] = ++frame_;
@@ -83,7 +85,7 @@ void live_view::publish(const master::execution& ex, const char* state, const st
     j["stop"] = to_seconds(ex.stop_time());
     j["steps"] = ex.steps();
     j["wall"] = std::chrono::duration<double>(now - wall_start_).count();
-    j["rtf"] = frame_ > 1 && wall_dt > 0 ? sim_dt / wall_dt : 0.0;
+    j["rtf"] = wall_dt > 0 ? sim_dt / wall_dt : 0.0;
     j["speed"] = pacer_.speed();
     j["clients"] = server_.clients();
     auto& sig = j["signals"] = nlohmann::json::object();
@@ -99,7 +101,7 @@ void live_view::publish(const master::execution& ex, const char* state, const st
     if (!error.empty()) j["error"] = error;
     server_.publish(j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
     last_frame_wall_ = now;
-    last_frame_sim_ = ex.time();
+    history_.emplace_back(now, ex.time());
 }
 
 } // namespace adas::live

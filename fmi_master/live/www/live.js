@@ -6,7 +6,7 @@ const $ = (id) => document.getElementById(id);
 
 let net = null;          // the road map: {bounds, lanes, junctions}
 let frame = null;        // the newest frame
-let scale = 4;           // pixels per metre
+let scale = 6;           // pixels per metre
 let centre = [0, 0];     // world point at the canvas centre
 let fps = 0, frameTimes = [];
 let ws = null;
@@ -150,6 +150,8 @@ function connect() {
     fps = frameTimes.length;
     updatePanel();
   };
+  ws.onerror = () => console.log('live: WebSocket error');
+  ws.onopen = () => console.log('live: WebSocket open');
   ws.onclose = () => { $('state').textContent = frame && frame.state !== 'running' ? frame.state + ' (disconnected)' : 'disconnected'; };
 }
 $('pause').onclick = () => send({ cmd: frame && frame.state === 'paused' ? 'resume' : 'pause' });

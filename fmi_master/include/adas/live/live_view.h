@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <deque>
 #include <optional>
 #include <string>
 #include <vector>
@@ -47,7 +48,7 @@ struct live_view_options {
 /// inside stepped() and publishes frames of the frozen state. Put it before the pacer in the observer list.
 ///
 /// A frame: {"type":"frame", "frame":N, "state":"running"|"paused"|"finished"|"failed", "t":sim_s, "stop":s,
-/// "wall":s, "rtf":simulated/wall seconds since the previous frame, "speed":S (0: unpaced), "steps":N,
+/// "wall":s, "rtf":simulated/wall seconds over the last second of wall time, "speed":S (0: unpaced), "steps":N,
 /// "signals":{"component.variable": number, ...} (every recorded Real/Integer/Boolean probe),
 /// "vehicles":"<vehicles_variable's text>" (when the system has it), "error":"..." (state failed)}.
 class live_view : public master::observer {
@@ -73,7 +74,7 @@ private:
     std::optional<master::probe> vehicles_;
     std::uint64_t frame_ = 0;
     std::chrono::steady_clock::time_point wall_start_, last_frame_wall_;
-    sim_time last_frame_sim_{};
+    std::deque<std::pair<std::chrono::steady_clock::time_point, sim_time>> history_; ///< frames of the last second, for rtf
     std::string json_;
 };
 
