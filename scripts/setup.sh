@@ -22,6 +22,8 @@ packages=(
   can-utils
   # adas-cosim sweep --emit-jobs: the job list runs under GNU parallel (test_sweep runs it locally)
   parallel
+  # the live view's end-to-end test drives the page in headless chromium (live_browser; skipped without it)
+  chromium
 )
 
 missing=()

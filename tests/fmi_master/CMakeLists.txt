@@ -40,4 +40,12 @@ if(TARGET traffic_fmu AND TARGET vehicle_fmu AND TARGET driver_fmu)
             --run $<TARGET_FILE:adas-cosim> scenarios/city_driver.ssd --stop 3 --out ${CMAKE_CURRENT_BINARY_DIR}/live_city_driver
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(live_city_driver PROPERTIES TIMEOUT 120)
+  # The page in headless chromium (scripts/live_browser_test.py): lanes, ego and vehicles drawn, frames arriving,
+  # space pauses and resumes; the screenshot goes to build/tests/fmi_master/live_browser/live.png. Skipped (77)
+  # without chromium.
+  add_test(NAME live_browser
+    COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/live_browser_test.py --out ${CMAKE_CURRENT_BINARY_DIR}/live_browser
+            --run $<TARGET_FILE:adas-cosim> scenarios/city_driver.ssd --stop 8 --out ${CMAKE_CURRENT_BINARY_DIR}/live_browser/run
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(live_browser PROPERTIES TIMEOUT 180 SKIP_RETURN_CODE 77)
 endif()

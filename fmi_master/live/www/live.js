@@ -10,6 +10,8 @@ let scale = 6;           // pixels per metre
 let centre = [0, 0];     // world point at the canvas centre
 let fps = 0, frameTimes = [];
 let ws = null;
+// What the page has drawn, for tests and the browser console (scripts/live_browser_test.py reads it).
+window.live = { frames: 0, fps: 0, lanes: 0, vehicles: 0, ego: false, state: 'connecting' };
 
 const typeColours = { car: '#4f9de8', passenger: '#4f9de8', truck: '#c98a3c', trailer: '#c98a3c', bus: '#e5c13a',
                       coach: '#e5c13a', motorcycle: '#b36ae0', bicycle: '#59c96b', delivery: '#e0704f' };
@@ -42,6 +44,7 @@ function drawNet() {
   ctx.strokeStyle = '#999'; ctx.lineWidth = 1; ctx.setLineDash([6, 8]);
   for (const l of net.lanes) { polyline(l.s); ctx.stroke(); }
   ctx.setLineDash([]);
+  window.live.lanes = net.lanes.length;
 }
 
 // A box of length len and width w whose front centre is (x, y), heading yaw (rad, CCW from east).
@@ -56,18 +59,22 @@ function drawBox(x, y, yaw, len, w, fill, stroke) {
 function drawVehicles() {
   const text = frame && frame.vehicles;
   const seen = new Set();
+  let drawn = 0;
   if (text) for (const rec of text.split(';')) {
     const f = rec.split(','); if (f.length < 5) continue;
+    ++drawn;
     const c = colourOf(f[0]); seen.add(f[0]);
     drawBox(+f[1], +f[2], +f[3], +f[4] || 4.5, (+f[4] || 4.5) > 7 ? 2.5 : 1.8, c);
   }
+  window.live.vehicles = drawn;
   $('legend').innerHTML = [...seen].sort().map((t) => `<span><i style="background:${colourOf(t)}"></i>${t}</span>`).join('') +
     '<span><i style="background:#ff4d4d"></i>ego</span>';
 }
 
 function drawEgo() {
   const x = sig('x', ['vehicle']), y = sig('y', ['vehicle']), yaw = sig('yaw', ['vehicle']);
-  if (x === undefined || y === undefined) return;
+  window.live.ego = x !== undefined && y !== undefined;
+  if (!window.live.ego) return;
   const h = yaw || 0;
   // Ego: x, y is the centre of gravity; draw a 4.5 m x 1.8 m box around it.
   drawBox(x + 2.25 * Math.cos(h), y + 2.25 * Math.sin(h), h, 4.5, 1.8, '#ff4d4d', '#fff');
@@ -148,6 +155,7 @@ function connect() {
     const now = performance.now(); frameTimes.push(now);
     while (frameTimes.length && now - frameTimes[0] > 1000) frameTimes.shift();
     fps = frameTimes.length;
+    Object.assign(window.live, { frames: window.live.frames + 1, fps, state: frame.state, t: frame.t });
     updatePanel();
   };
   ws.onerror = () => console.log('live: WebSocket error');

@@ -1,0 +1,168 @@
+#!/usr/bin/python3
+"""End-to-end test of the live view in a real browser: runs a scenario with `adas-cosim run ... --live 0`, opens the
+page in Debian's headless chromium, drives it through the DevTools protocol (the WebSocket client of
+live_client.py), and checks that the page draws the road network, the ego and SUMO's vehicles, that frames keep
+arriving, and that pressing space pauses (the simulated time holds) and resumes the run. Saves a screenshot.
+
+    scripts/live_browser_test.py --out /tmp/live --run build/bin/adas-cosim scenarios/city_driver.ssd --stop 8
+
+Prints a JSON summary (with the frames per second the page counted: shown, not asserted); exit status 0 when every
+check passed, 77 when chromium is not installed (ctest: skipped). Standard library only. docs/live.md.
+"""
+import argparse
+import base64
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+import urllib.request
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from live_client import WebSocket  # noqa: E402
+
+
+class DevTools:
+    """Just enough of the Chrome DevTools protocol: evaluate, key presses, a screenshot."""
+
+    def __init__(self, ws_url):
+        host_port, path = ws_url.split("//", 1)[1].split("/", 1)
+        host, port = host_port.rsplit(":", 1)
+        self.ws = WebSocket(host, int(port), "/" + path)
+        self.next_id = 0
+
+    def call(self, method, **params):
+        self.next_id += 1
+        self.ws.send(json.dumps({"id": self.next_id, "method": method, "params": params}))
+        while True:
+            reply = self.ws.receive()
+            if reply is None:
+                raise ConnectionError("chromium closed the DevTools connection")
+            m = json.loads(reply)
+            if m.get("id") == self.next_id:
+                if "error" in m:
+                    raise RuntimeError(f"{method}: {m['error']}")
+                return m["result"]
+
+    def evaluate(self, expression):
+        return self.call("Runtime.evaluate", expression=expression, returnByValue=True)["result"].get("value")
+
+    def press(self, key, code, key_code):
+        for kind in ("keyDown", "keyUp"):
+            self.call("Input.dispatchKeyEvent", type=kind, key=key, code=code, windowsVirtualKeyCode=key_code)
+
+
+def start_chromium(chromium, url, profile):
+    proc = subprocess.Popen([chromium, "--headless=new", "--no-sandbox", "--disable-gpu", "--no-first-run",
+                             "--window-size=1400,900", "--remote-debugging-port=0", f"--user-data-dir={profile}", url],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    port_file = os.path.join(profile, "DevToolsActivePort")
+    for _ in range(300):
+        if os.path.exists(port_file) and open(port_file).read().count("\n") >= 1:
+            break
+        time.sleep(0.1)
+    port = int(open(port_file).read().split("\n")[0])
+    for _ in range(100):
+        pages = [t for t in json.loads(urllib.request.urlopen(f"http://127.0.0.1:{port}/json").read())
+                 if t["type"] == "page"]
+        if pages:
+            return proc, DevTools(pages[0]["webSocketDebuggerUrl"])
+        time.sleep(0.1)
+    raise RuntimeError("chromium shows no page")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--chromium", default=shutil.which("chromium") or "/usr/bin/chromium")
+    ap.add_argument("--out", required=True, help="directory for the screenshot (live.png)")
+    ap.add_argument("--run", nargs=argparse.REMAINDER, required=True, help="adas-cosim SYSTEM [options]")
+    a = ap.parse_args()
+    if not os.access(a.chromium, os.X_OK):
+        print(json.dumps({"skipped": f"no chromium at {a.chromium} (apt-get install chromium)"}))
+        return 77
+    os.makedirs(a.out, exist_ok=True)
+
+    sim = subprocess.Popen([a.run[0], "run"] + a.run[1:] + ["--live", "0", "-q"], stdout=subprocess.PIPE, text=True)
+    url = None
+    for line in sim.stdout:
+        if "live view at " in line:
+            url = line.split("live view at ", 1)[1].strip()
+            break
+    if not url:
+        print(json.dumps({"failures": ["adas-cosim printed no live view URL"], "exit": sim.wait()}))
+        return 1
+
+    failures = []
+    summary = {"url": url}
+    profile = tempfile.mkdtemp(prefix="adas-live-chromium-")
+    browser = None
+    try:
+        browser, dt = start_chromium(a.chromium, url, profile)
+
+        def live():
+            return dt.evaluate("JSON.stringify(window.live || null)")
+
+        def wait_until(pred, seconds=30):
+            end = time.monotonic() + seconds
+            while time.monotonic() < end:
+                s = json.loads(live() or "null")
+                if s and pred(s):
+                    return s
+                time.sleep(0.25)
+            return json.loads(live() or "null")
+
+        max_fps = 0
+        s = wait_until(lambda s: s["frames"] >= 50 and s["ego"] and s["lanes"] > 0 and s["vehicles"] > 0)
+        for _ in range(8):  # the fps the page counts, over two more seconds
+            s = json.loads(live())
+            max_fps = max(max_fps, s["fps"])
+            time.sleep(0.25)
+        summary.update(frames=s["frames"], lanes=s["lanes"], vehicles=s["vehicles"], ego=s["ego"], max_fps=max_fps)
+        if s["frames"] < 50:
+            failures.append("fewer than 50 frames reached the page")
+        if not s["ego"]:
+            failures.append("the page drew no ego")
+        if s["lanes"] == 0:
+            failures.append("the page drew no lanes")
+        if s["vehicles"] == 0:
+            failures.append("the page drew no background vehicles")
+
+        dt.press(" ", "Space", 32)  # the page's key for pause / resume
+        p = wait_until(lambda s: s["state"] == "paused", 10)
+        if p["state"] != "paused":
+            failures.append("space did not pause the run")
+        else:
+            time.sleep(1.0)
+            later = json.loads(live())
+            summary["paused_frames"] = later["frames"] - p["frames"]
+            if later["t"] != p["t"]:
+                failures.append("the simulated time moved while paused")
+            if later["frames"] <= p["frames"]:
+                failures.append("no frames while paused")
+            shot = dt.call("Page.captureScreenshot", format="png")
+            with open(os.path.join(a.out, "live.png"), "wb") as f:
+                f.write(base64.b64decode(shot["data"]))
+            dt.press(" ", "Space", 32)
+            r = wait_until(lambda s: s["state"] == "running" and s["t"] > p["t"], 10)
+            if not (r["state"] == "running" and r["t"] > p["t"]):
+                failures.append("space did not resume the run")
+        summary["screenshot"] = os.path.join(a.out, "live.png")
+    except Exception as e:  # a failure to talk to chromium is a test failure with its reason
+        failures.append(f"{type(e).__name__}: {e}")
+    finally:
+        if browser:
+            browser.terminate()
+            browser.wait()
+        shutil.rmtree(profile, ignore_errors=True)
+    summary["exit"] = sim.wait(timeout=300)
+    if summary["exit"] != 0:
+        failures.append(f"adas-cosim exited with {summary['exit']}")
+    summary["failures"] = failures
+    print(json.dumps(summary))
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
