@@ -49,9 +49,12 @@ class DevTools:
     def evaluate(self, expression):
         return self.call("Runtime.evaluate", expression=expression, returnByValue=True)["result"].get("value")
 
+    def key(self, kind, key, code, key_code):
+        self.call("Input.dispatchKeyEvent", type=kind, key=key, code=code, windowsVirtualKeyCode=key_code)
+
     def press(self, key, code, key_code):
         for kind in ("keyDown", "keyUp"):
-            self.call("Input.dispatchKeyEvent", type=kind, key=key, code=code, windowsVirtualKeyCode=key_code)
+            self.key(kind, key, code, key_code)
 
 
 def start_chromium(chromium, url, profile):
@@ -77,14 +80,19 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--chromium", default=shutil.which("chromium") or "/usr/bin/chromium")
     ap.add_argument("--out", required=True, help="directory for the screenshot (live.png)")
-    ap.add_argument("--run", nargs=argparse.REMAINDER, required=True, help="adas-cosim SYSTEM [options]")
+    ap.add_argument("--drive", action="store_true",
+                    help="run with --live-drive, hold the throttle key for 1.5 s and check driver.throttle in results.csv")
+    ap.add_argument("--replay-check", action="store_true",
+                    help="with --drive and --record-drive LOG in the run: replay LOG and compare the results columns")
+    ap.add_argument("--run", nargs=argparse.REMAINDER, required=True, help="adas-cosim SYSTEM [options] (with --out DIR)")
     a = ap.parse_args()
     if not os.access(a.chromium, os.X_OK):
         print(json.dumps({"skipped": f"no chromium at {a.chromium} (apt-get install chromium)"}))
         return 77
     os.makedirs(a.out, exist_ok=True)
 
-    sim = subprocess.Popen([a.run[0], "run"] + a.run[1:] + ["--live", "0", "-q"], stdout=subprocess.PIPE, text=True)
+    extra = ["--live", "0", "-q"] + (["--live-drive"] if a.drive else [])
+    sim = subprocess.Popen([a.run[0], "run"] + a.run[1:] + extra, stdout=subprocess.PIPE, text=True)
     url = None
     for line in sim.stdout:
         if "live view at " in line:
@@ -149,6 +157,12 @@ def main():
             if not (r["state"] == "running" and r["t"] > p["t"]):
                 failures.append("space did not resume the run")
         summary["screenshot"] = os.path.join(a.out, "live.png")
+        if a.drive:
+            dt.evaluate("document.getElementById('drive').click()")
+            dt.key("keyDown", "ArrowUp", "ArrowUp", 38)
+            time.sleep(1.5)
+            summary["page_throttle"] = json.loads(live())["drive"]["throttle"]
+            dt.key("keyUp", "ArrowUp", "ArrowUp", 38)
     except Exception as e:  # a failure to talk to chromium is a test failure with its reason
         failures.append(f"{type(e).__name__}: {e}")
     finally:
@@ -159,6 +173,34 @@ def main():
     summary["exit"] = sim.wait(timeout=300)
     if summary["exit"] != 0:
         failures.append(f"adas-cosim exited with {summary['exit']}")
+    if a.drive and "--out" in a.run:
+        # With source=external the page's keys are the only source of the driver's throttle.
+        csv_path = os.path.join(a.run[a.run.index("--out") + 1], "results.csv")
+        with open(csv_path) as f:
+            header = f.readline().strip().split(",")
+            col = header.index("driver.throttle")
+            throttle = [float(line.split(",")[col]) for line in f if line.strip()]
+        summary["csv_max_throttle"] = max(throttle)
+        if max(throttle) < 0.5:
+            failures.append("holding the throttle key did not reach driver.throttle in results.csv")
+    if a.replay_check and "--record-drive" in a.run and "--out" in a.run:
+        # The drive from the page replays bit for bit (the driver FMU's replay mode).
+        out = a.run[a.run.index("--out") + 1]
+        replay_out = out + "_replay"
+        args = list(a.run[1:])
+        i = args.index("--record-drive")
+        args[i] = "--replay"
+        args[args.index("--out") + 1] = replay_out
+        rc = subprocess.call([a.run[0], "run"] + args + ["-q"])
+        with open(os.path.join(out, "results.csv")) as f1, open(os.path.join(replay_out, "results.csv")) as f2:
+            rows1, rows2 = f1.read().splitlines(), f2.read().splitlines()
+        head = rows1[0].split(",")
+        cols = [head.index(c) for c in ("driver.throttle", "driver.brake", "driver.steer_driver", "vehicle.x", "vehicle.y")]
+        same = len(rows1) == len(rows2) and all(
+            [r1.split(",")[c] for c in cols] == [r2.split(",")[c] for c in cols] for r1, r2 in zip(rows1[1:], rows2[1:]))
+        summary["replay_identical"] = same
+        if rc != 0 or not same:
+            failures.append("the replay of the recorded drive differs (or failed)")
     summary["failures"] = failures
     print(json.dumps(summary))
     return 1 if failures else 0

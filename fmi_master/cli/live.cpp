@@ -36,6 +36,8 @@ void add_live_options(CLI::App* run, live_args& args)
     run->add_option("--live-address", args.address, "Address the live view listens on (default loopback only)");
     run->add_option("--live-net", args.net, "SUMO .net.xml the live view draws (default: the system's net/sumocfg parameter)")
         ->check(CLI::ExistingFile);
+    run->add_flag("--live-drive", args.drive,
+                  "With --live: drive from the page's keys (the driver component's source=external; docs/live.md)");
     run->add_option("--live-fps", args.fps, "Live view frames per second of wall time (default 25)")
         ->check(CLI::Range(1, 100));
 }
@@ -48,6 +50,18 @@ std::vector<std::string> live_parameters(live_args& args, const ssp::system_stru
         if (!pkg->description().find("vehicle_states_period") || !pkg->description().find("vehicle_states")) continue;
         out.push_back(c.name + ".vehicle_states_period=" + std::to_string(1.0 / args.fps));
         if (args.vehicles_variable.empty()) args.vehicles_variable = c.name + ".vehicle_states";
+    }
+    if (args.drive) {
+        for (const auto& c : system.components) {
+            const auto pkg = fmi::fmu_package::open(c.source);
+            if (!pkg->description().find("source") || !pkg->description().find("ext_throttle")) continue;
+            out.push_back(c.name + ".source=external");
+            args.drive_component = c.name;
+            break;
+        }
+        if (args.drive_component.empty())
+            throw error("--live-drive: no component of " + system.file.string() +
+                        " has the driver FMU's source parameter and ext_* inputs (add driver.fmu to the system)");
     }
     return out;
 }
@@ -71,6 +85,7 @@ live_session::live_session(const live_args& args, const ssp::system_structure& s
     live::live_view_options vo;
     vo.frame_interval = std::chrono::milliseconds(1000 / args.fps);
     vo.vehicles_variable = args.vehicles_variable;
+    vo.drive_component = args.drive_component;
     view_ = std::make_unique<live::live_view>(ex, *server_, control_, pacer, cancel, vo);
     std::cout << "adas-cosim: live view at " << server_->url() << std::endl;
 }

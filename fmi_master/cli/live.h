@@ -21,6 +21,8 @@ struct live_args {
     std::string net;                    ///< --live-net: the .net.xml to draw (default: from the system)
     unsigned fps = 25;                  ///< --live-fps
     std::string vehicles_variable;      ///< "component.vehicle_states", found by live_parameters()
+    bool drive = false;                 ///< --live-drive: the page drives the driver component
+    std::string drive_component;        ///< the component with source + ext_* inputs, found by live_parameters()
     bool enabled() const { return port >= 0; }
 };
 
@@ -29,6 +31,8 @@ void add_live_options(CLI::App* run, live_args& args);
 
 /// Start values the live view needs: every component whose FMU has `vehicle_states_period` (traffic.fmu) refreshes
 /// its `vehicle_states` at the frame rate. Remembers the first such variable in `args.vehicles_variable`.
+/// With --live-drive also `<driver>.source=external` for the first component with `source` and `ext_throttle`
+/// (remembered in `args.drive_component`); throws adas::error when there is none.
 std::vector<std::string> live_parameters(live_args& args, const ssp::system_structure& system);
 
 /// The server, the controls and the observer of one live run; prints the URL on construction.

@@ -349,6 +349,41 @@ probe execution::add_probe(const std::string& full_name)
     throw error("no variable '" + full_name + "' in system '" + name_ + "' (names are component.variable)");
 }
 
+external_input execution::add_external_input(const std::string& full_name)
+{
+    if (initialized_) throw error("add_external_input('" + full_name + "') after initialisation");
+    const auto dot = full_name.find('.');
+    for (std::size_t si = 0; dot != std::string::npos && si < sys_.slaves.size(); ++si) {
+        slave& s = sys_.slaves[si];
+        if (s.name != full_name.substr(0, dot)) continue;
+        const auto* v = s.fmu->description().find(full_name.substr(dot + 1));
+        if (!v) break;
+        if (v->causality_ != fmi::causality::input)
+            throw error("'" + full_name + "' is not an input (only inputs can be set between steps)");
+        const auto type = fmi::transport_type(v->type);
+        if (type == fmi::var_type::string) throw error("'" + full_name + "' is a String input; external inputs are numbers");
+        for (std::size_t li : s.incoming)
+            if (fmi::transport_type(sys_.links[li].type) == type && vr_at(s.inputs, type, sys_.links[li].target_index) == v->vr)
+                throw error("'" + full_name + "' is the end of a connection; an external input must be unconnected");
+        external_input in{full_name, type, si, add_to(s.inputs, type, v->vr)};
+        const std::string start = v->start.value_or("0");
+        set_external(in, start == "true" ? 1.0 : start == "false" ? 0.0 : std::strtod(start.c_str(), nullptr));
+        return in;
+    }
+    throw error("no variable '" + full_name + "' in system '" + name_ + "' (names are component.variable)");
+}
+
+void execution::set_external(const external_input& in, double value)
+{
+    port_buffers& b = sys_.slaves[in.slave].inputs;
+    switch (in.type) {
+    case fmi::var_type::real: b.real.values[in.index] = value; break;
+    case fmi::var_type::integer: b.integer.values[in.index] = static_cast<fmi2Integer>(std::lround(value)); break;
+    case fmi::var_type::boolean: b.boolean.values[in.index] = value != 0 ? fmi2True : fmi2False; break;
+    default: break;
+    }
+}
+
 void execution::resolve_start_values(const ssp::system_structure& system)
 {
     auto resolve = [&](std::size_t si, const std::string& var, const std::string& text, std::optional<var_type> declared,

@@ -4,6 +4,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "adas/core/error.h"
+
 namespace adas::live {
 
 using clock = std::chrono::steady_clock;
@@ -17,7 +19,28 @@ void live_control::handle(const std::string& message)
     else if (cmd == "speed" && j.contains("value") && j["value"].is_number() && j["value"].get<double>() >= 0) {
         speed_ = j["value"].get<double>();
         speed_pending_ = true;
+    } else if (cmd == "drive") {
+        drive_command d;
+        auto field = [&](const char* key, std::optional<double>& to) {
+            if (j.contains(key) && j[key].is_number()) to = j[key].get<double>();
+        };
+        field("throttle", d.throttle);
+        field("brake", d.brake);
+        field("steer", d.steer);
+        field("lka_mode", d.lka_mode);
+        field("lane_select", d.lane_select);
+        field("gear", d.gear);
+        std::lock_guard lock(drive_mutex_);
+        drive_ = d;
     } else ++rejected_;
+}
+
+std::optional<live_control::drive_command> live_control::take_drive()
+{
+    std::lock_guard lock(drive_mutex_);
+    auto d = std::move(drive_);
+    drive_.reset();
+    return d;
 }
 
 std::optional<double> live_control::take_speed()
@@ -28,14 +51,42 @@ std::optional<double> live_control::take_speed()
 
 live_view::live_view(master::execution& ex, live_server& server, live_control& control, master::realtime_pacer& pacer,
                      const std::atomic<bool>* cancel, live_view_options options)
-    : server_(server), control_(control), pacer_(pacer), cancel_(cancel), options_(std::move(options))
+    : server_(server), control_(control), pacer_(pacer), cancel_(cancel), options_(std::move(options)), ex_(ex)
 {
+    if (!options_.drive_component.empty()) {
+        bool any = false;
+        for (const char* var : {"ext_throttle", "ext_brake", "ext_steer", "ext_lka_mode", "ext_lane_select", "ext_gear_cmd"}) {
+            const std::string name = options_.drive_component + "." + var;
+            const auto* slave = [&]() -> const master::slave* {
+                for (const auto& s : ex.model().slaves)
+                    if (s.name == options_.drive_component) return &s;
+                return nullptr;
+            }();
+            if (slave && slave->fmu->description().find(var)) {
+                drive_inputs_.emplace_back(ex.add_external_input(name));
+                any = true;
+            } else drive_inputs_.emplace_back();
+        }
+        if (!any)
+            throw error("live view: component '" + options_.drive_component +
+                        "' has no ext_throttle/ext_brake/ext_steer/ext_lka_mode/ext_lane_select/ext_gear_cmd inputs to drive");
+    }
     if (options_.vehicles_variable.empty()) return;
     try {
         vehicles_ = ex.add_probe(options_.vehicles_variable);
     } catch (const std::exception&) {
         // A system without SUMO traffic (or an older traffic.fmu): the page shows no background vehicles.
     }
+}
+
+void live_view::apply_controls(const master::execution& ex)
+{
+    if (const auto s = control_.take_speed()) pacer_.set_speed(ex, *s);
+    const auto d = control_.take_drive();
+    if (!d || drive_inputs_.empty()) return;
+    const std::optional<double>* values[] = {&d->throttle, &d->brake, &d->steer, &d->lka_mode, &d->lane_select, &d->gear};
+    for (std::size_t i = 0; i < drive_inputs_.size(); ++i)
+        if (drive_inputs_[i] && *values[i]) ex_.set_external(*drive_inputs_[i], **values[i]);
 }
 
 bool live_view::frame_due() const
@@ -51,13 +102,13 @@ void live_view::started(const master::execution& ex)
 
 void live_view::stepped(const master::execution& ex)
 {
-    if (const auto s = control_.take_speed()) pacer_.set_speed(ex, *s);
+    apply_controls(ex);
     if (control_.paused()) {
         // Hold the co-simulation between two steps; frames keep coming so the page shows the pause.
         while (control_.paused() && !(cancel_ && cancel_->load())) {
             if (frame_due()) publish(ex, "paused");
             std::this_thread::sleep_for(std::chrono::milliseconds(5));
-            if (const auto s = control_.take_speed()) pacer_.set_speed(ex, *s);
+            apply_controls(ex);
         }
         pacer_.restart(ex);
     }
@@ -98,6 +149,7 @@ void live_view::publish(const master::execution& ex, const char* state, const st
         }
     }
     if (vehicles_) j["vehicles"] = ex.string(*vehicles_);
+    if (!drive_inputs_.empty()) j["driving"] = true;
     if (!error.empty()) j["error"] = error;
     server_.publish(j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
     last_frame_wall_ = now;

@@ -41,11 +41,14 @@ if(TARGET traffic_fmu AND TARGET vehicle_fmu AND TARGET driver_fmu)
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(live_city_driver PROPERTIES TIMEOUT 120)
   # The page in headless chromium (scripts/live_browser_test.py): lanes, ego and vehicles drawn, frames arriving,
-  # space pauses and resumes; the screenshot goes to build/tests/fmi_master/live_browser/live.png. Skipped (77)
-  # without chromium.
+  # space pauses and resumes, the throttle key drives (--live-drive) and reaches results.csv, the recorded drive
+  # replays bit for bit; the screenshot goes to build/tests/fmi_master/live_browser/live.png. Skipped (77) without
+  # chromium.
   add_test(NAME live_browser
-    COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/live_browser_test.py --out ${CMAKE_CURRENT_BINARY_DIR}/live_browser
+    COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/live_browser_test.py --drive --replay-check
+            --out ${CMAKE_CURRENT_BINARY_DIR}/live_browser
             --run $<TARGET_FILE:adas-cosim> scenarios/city_driver.ssd --stop 8 --out ${CMAKE_CURRENT_BINARY_DIR}/live_browser/run
+            --record-drive ${CMAKE_CURRENT_BINARY_DIR}/live_browser/drive.log
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(live_browser PROPERTIES TIMEOUT 180 SKIP_RETURN_CODE 77)
 endif()

@@ -365,3 +365,39 @@ TEST(Execution, RecordPatternsSelectColumns)
     for (const auto& p : ex.probes()) names.push_back(p.name);
     EXPECT_EQ(names, (std::vector<std::string>{"gain.u", "gain.y", "gain.k", "integ.x"}));
 }
+
+TEST(Execution, AnExternalInputIsSetBetweenStepsAndReachesTheFmu)
+{
+    temp_dir d;
+    ssd_builder b;
+    b.component("clock", "clock").component("gain", "gain", 1, {{"k", "3"}}).component("g2", "gain");
+    b.connect("clock.time", "g2.u");
+    b.stop = 0.1;
+    const auto sys = ssp::load_system_structure(b.write(d));
+    master::execution ex(sys, {});
+    EXPECT_THROW(ex.add_external_input("g2.u"), error);     // the end of a connection
+    EXPECT_THROW(ex.add_external_input("gain.y"), error);   // an output
+    EXPECT_THROW(ex.add_external_input("gain.nope"), error);
+    const auto u = ex.add_external_input("gain.u");
+    const auto y = ex.add_probe("gain.y");
+    struct setter : master::observer {
+        master::execution* ex;
+        master::external_input in;
+        master::probe y;
+        std::vector<double> seen;
+        void stepped(const master::execution& e) override
+        {
+            seen.push_back(e.real(y));
+            ex->set_external(in, static_cast<double>(e.steps())); // u = the steps done; y = 3 u one step later
+        }
+    } obs;
+    obs.ex = &ex;
+    obs.in = u;
+    obs.y = y;
+    master::observer* list[] = {&obs};
+    master::run_to_end(ex, list);
+    ASSERT_EQ(obs.seen.size(), 10u);
+    EXPECT_EQ(obs.seen[0], 0.0); // the start value of u
+    for (std::size_t k = 1; k < obs.seen.size(); ++k) EXPECT_DOUBLE_EQ(obs.seen[k], 3.0 * static_cast<double>(k)) << k;
+    EXPECT_THROW(ex.add_external_input("gain.u"), error); // after initialisation
+}

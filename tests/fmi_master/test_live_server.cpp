@@ -292,3 +292,21 @@ TEST(LiveView, FramesOfARunFollowTheDocumentAndAPauseHoldsSimulatedTime)
     ASSERT_FALSE(last.is_null());
     EXPECT_NE(last.value("error", "").find("interrupted"), std::string::npos);
 }
+
+TEST(LiveControl, KeepsTheNewestDriveCommandWithTheFieldsItHad)
+{
+    live::live_control c;
+    EXPECT_FALSE(c.take_drive());
+    c.handle(R"({"cmd":"drive","throttle":0.2,"steer":-0.1})");
+    c.handle(R"({"cmd":"drive","throttle":0.7,"brake":0,"lka_mode":2,"gear":3})");
+    const auto d = c.take_drive();
+    ASSERT_TRUE(d);
+    EXPECT_EQ(d->throttle, 0.7);
+    EXPECT_EQ(d->brake, 0.0);
+    EXPECT_FALSE(d->steer); // the newest command had no steer
+    EXPECT_EQ(d->lka_mode, 2.0);
+    EXPECT_FALSE(d->lane_select);
+    EXPECT_EQ(d->gear, 3.0);
+    EXPECT_FALSE(c.take_drive()); // once
+    EXPECT_EQ(c.rejected(), 0u);
+}

@@ -11,7 +11,7 @@ let centre = [0, 0];     // world point at the canvas centre
 let fps = 0, frameTimes = [];
 let ws = null;
 // What the page has drawn, for tests and the browser console (scripts/live_browser_test.py reads it).
-window.live = { frames: 0, fps: 0, lanes: 0, vehicles: 0, ego: false, state: 'connecting' };
+window.live = { frames: 0, fps: 0, lanes: 0, vehicles: 0, ego: false, state: 'connecting' };  // + drive below
 
 const typeColours = { car: '#4f9de8', passenger: '#4f9de8', truck: '#c98a3c', trailer: '#c98a3c', bus: '#e5c13a',
                       coach: '#e5c13a', motorcycle: '#b36ae0', bicycle: '#59c96b', delivery: '#e0704f' };
@@ -156,12 +156,47 @@ function connect() {
     while (frameTimes.length && now - frameTimes[0] > 1000) frameTimes.shift();
     fps = frameTimes.length;
     Object.assign(window.live, { frames: window.live.frames + 1, fps, state: frame.state, t: frame.t });
+    $('drive_box').hidden = !frame.driving;
     updatePanel();
   };
   ws.onerror = () => console.log('live: WebSocket error');
   ws.onopen = () => console.log('live: WebSocket open');
   ws.onclose = () => { $('state').textContent = frame && frame.state !== 'running' ? frame.state + ' (disconnected)' : 'disconnected'; };
 }
+// ---- interactive driving (adas-cosim run ... --live --live-drive) ------------------------------------------------
+// Keys held ramp the controls; the gear shifts automatically by engine speed. Sent every 40 ms while driving.
+const held = new Set();
+const drive = { throttle: 0, brake: 0, steer: 0, lka_mode: 1, lane_select: 0, gear: 1 };
+window.live.drive = drive;
+let lastShift = 0;
+const ramp = (v, target, rate, dt) => (v < target ? Math.min(target, v + rate * dt) : Math.max(target, v - rate * dt));
+function driveTick() {
+  if (!$('drive').checked || !frame || !frame.driving) return;
+  const dt = 0.04;
+  const up = held.has('ArrowUp') || held.has('w'), down = held.has('ArrowDown') || held.has('s');
+  const left = held.has('ArrowLeft') || held.has('a'), right = held.has('ArrowRight') || held.has('d');
+  drive.throttle = ramp(drive.throttle, up ? 1 : 0, up ? 1.5 : 3, dt);
+  drive.brake = ramp(drive.brake, down ? 1 : 0, down ? 2 : 4, dt);
+  drive.steer = ramp(drive.steer, left ? 0.3 : right ? -0.3 : 0, left || right ? 0.4 : 0.8, dt);
+  const rpm = sig('engine_rpm', ['vehicle']) || 0, now = performance.now();
+  if (now - lastShift > 1000) {
+    if (rpm > 3000 && drive.gear < 6) { drive.gear++; lastShift = now; }
+    else if (rpm < 1300 && drive.gear > 1) { drive.gear--; lastShift = now; }
+  }
+  send({ cmd: 'drive', ...drive });
+}
+setInterval(driveTick, 40);
+window.addEventListener('keydown', (e) => {
+  if (!$('drive').checked) return;
+  const k = e.key.length === 1 ? e.key.toLowerCase() : e.key;
+  if (k.startsWith('Arrow')) e.preventDefault();
+  if (k === 'k' && !e.repeat) drive.lka_mode = (drive.lka_mode + 1) % 3;
+  if (k === 'l' && !e.repeat) drive.lane_select = 1 - drive.lane_select;
+  held.add(k);
+});
+window.addEventListener('keyup', (e) => { held.delete(e.key.length === 1 ? e.key.toLowerCase() : e.key); });
+window.addEventListener('blur', () => held.clear());
+
 $('pause').onclick = () => send({ cmd: frame && frame.state === 'paused' ? 'resume' : 'pause' });
 for (const b of document.querySelectorAll('button[data-speed]')) b.onclick = () => send({ cmd: 'speed', value: +b.dataset.speed });
 $('zoom_in').onclick = () => { scale *= 1.5; };

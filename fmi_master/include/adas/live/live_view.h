@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstdint>
 #include <deque>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -18,19 +19,28 @@ namespace adas::live {
 
 /// What browsers asked for, written by server threads, read by the co-simulation thread between steps.
 /// Messages (JSON text): {"cmd":"pause"}, {"cmd":"resume"}, {"cmd":"speed","value":S} with S > 0 simulated seconds
-/// per wall second, or 0 for as fast as possible. Anything else is counted as rejected and otherwise ignored.
+/// per wall second, or 0 for as fast as possible, and {"cmd":"drive", "throttle", "brake", "steer", "lka_mode",
+/// "lane_select", "gear"} (each optional; numbers). Anything else is counted as rejected and otherwise ignored.
 class live_control {
 public:
+    /// The page's driving controls (a field the message did not have stays empty).
+    struct drive_command {
+        std::optional<double> throttle, brake, steer, lka_mode, lane_select, gear;
+    };
     /// Parses one message; never throws.
     void handle(const std::string& message);
     /// True while a pause is requested.
     bool paused() const { return paused_.load(); }
     /// A speed requested since the last call, once.
     std::optional<double> take_speed();
+    /// The newest drive command since the last call, once.
+    std::optional<drive_command> take_drive();
     /// Messages that were not a known command.
     std::uint64_t rejected() const { return rejected_.load(); }
 
 private:
+    std::mutex drive_mutex_;
+    std::optional<drive_command> drive_;
     std::atomic<bool> paused_{false};
     std::atomic<bool> speed_pending_{false};
     std::atomic<double> speed_{1.0};
@@ -41,6 +51,7 @@ private:
 struct live_view_options {
     std::chrono::milliseconds frame_interval{40}; ///< wall time between frames (25 frames/s)
     std::string vehicles_variable = "traffic.vehicle_states"; ///< String output with the background vehicles
+    std::string drive_component; ///< the driver component whose ext_* inputs the page's drive commands set; empty: none
 };
 
 /// Publishes a frame after the first step that ends at least one frame interval (wall time) after the previous
@@ -50,10 +61,13 @@ struct live_view_options {
 /// A frame: {"type":"frame", "frame":N, "state":"running"|"paused"|"finished"|"failed", "t":sim_s, "stop":s,
 /// "wall":s, "rtf":simulated/wall seconds over the last second of wall time, "speed":S (0: unpaced), "steps":N,
 /// "signals":{"component.variable": number, ...} (every recorded Real/Integer/Boolean probe),
-/// "vehicles":"<vehicles_variable's text>" (when the system has it), "error":"..." (state failed)}.
+/// "vehicles":"<vehicles_variable's text>" (when the system has it), "driving":true (with a drive component),
+/// "error":"..." (state failed)}.
 class live_view : public master::observer {
 public:
-    /// Adds the probe of `options.vehicles_variable` when the execution has it (before initialisation).
+    /// Adds the probe of `options.vehicles_variable` when the execution has it, and the drive component's ext_throttle,
+    /// ext_brake, ext_steer, ext_lka_mode, ext_lane_select and ext_gear_cmd as external inputs (before
+    /// initialisation; throws adas::error when the drive component has none of them).
     live_view(master::execution& ex, live_server& server, live_control& control, master::realtime_pacer& pacer,
               const std::atomic<bool>* cancel = nullptr, live_view_options options = {});
     void started(const master::execution& ex) override;
@@ -65,6 +79,7 @@ public:
 private:
     void publish(const master::execution& ex, const char* state, const std::string& error = {});
     bool frame_due() const;
+    void apply_controls(const master::execution& ex);
 
     live_server& server_;
     live_control& control_;
@@ -72,6 +87,9 @@ private:
     const std::atomic<bool>* cancel_;
     live_view_options options_;
     std::optional<master::probe> vehicles_;
+    master::execution& ex_;
+    /// The drive inputs, in the order of drive_command's fields (absent ones empty).
+    std::vector<std::optional<master::external_input>> drive_inputs_;
     std::uint64_t frame_ = 0;
     std::chrono::steady_clock::time_point wall_start_, last_frame_wall_;
     std::deque<std::pair<std::chrono::steady_clock::time_point, sim_time>> history_; ///< frames of the last second, for rtf

@@ -33,6 +33,14 @@ struct probe {
     std::string unit;
 };
 
+/// An input that the master sets between steps instead of a connection (the live view's driving controls).
+struct external_input {
+    std::string name; ///< "component.variable"
+    fmi::var_type type = fmi::var_type::real;
+    std::size_t slave = 0;
+    std::size_t index = 0; ///< into the slave's input block of `type`
+};
+
 /// Builds the system (loads and instantiates every FMU, resolves connections and parameters) on construction;
 /// the destructor terminates what is still running and frees every instance, even after an error.
 class execution {
@@ -65,6 +73,13 @@ public:
     /// A probe for any readable variable "component.variable" (added to what is read after each step).
     /// Only before initialize(). Throws adas::error for an unknown name.
     probe add_probe(const std::string& full_name);
+    /// Makes an unconnected input settable with set_external(); it starts at its start value in the FMU's model
+    /// description. Only before initialize(). Throws adas::error for an unknown name, a variable that is not an
+    /// input, a String, or an input that is the end of a connection.
+    external_input add_external_input(const std::string& full_name);
+    /// Sets an external input (Integer rounded, Boolean: value != 0); the FMU gets it before its next step.
+    /// Between steps only (from an observer).
+    void set_external(const external_input& in, double value);
     /// Published values.
     double real(const probe& p) const;
     int integer(const probe& p) const;
