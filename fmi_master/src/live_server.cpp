@@ -114,12 +114,6 @@ void live_server::publish(std::string frame)
     frame_cv_.notify_one();
 }
 
-std::size_t live_server::clients() const
-{
-    std::lock_guard lock(clients_mutex_);
-    return clients_.size();
-}
-
 void live_server::send_loop()
 {
     std::string frame;
@@ -176,6 +170,7 @@ void live_server::on_ws_ready(mg_connection* conn, void* self_ptr)
     auto* self = static_cast<live_server*>(self_ptr);
     std::lock_guard lock(self->clients_mutex_);
     self->clients_.insert(conn);
+    self->client_count_ = self->clients_.size();
 }
 
 int live_server::on_ws_data(mg_connection*, int bits, char* data, std::size_t len, void* self_ptr)
@@ -192,6 +187,7 @@ void live_server::on_ws_close(const mg_connection* conn, void* self_ptr)
     auto* self = static_cast<live_server*>(self_ptr);
     std::lock_guard lock(self->clients_mutex_);
     self->clients_.erase(const_cast<mg_connection*>(conn));
+    self->client_count_ = self->clients_.size();
 }
 
 } // namespace adas::live

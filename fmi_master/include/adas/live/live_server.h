@@ -46,8 +46,8 @@ public:
     void set_document(const std::string& path, std::string content_type, std::string body);
     /// Queues a text frame for every connected browser; replaces a frame not yet sent.
     void publish(std::string frame);
-    /// Browsers connected to the WebSocket now.
-    std::size_t clients() const;
+    /// Browsers connected to the WebSocket now (never waits for the sender thread).
+    std::size_t clients() const { return client_count_.load(); }
     /// Frames handed to publish() so far, frames written to at least one browser, frames replaced before sending.
     std::uint64_t frames_published() const { return published_.load(); }
     std::uint64_t frames_sent() const { return sent_.load(); }
@@ -75,6 +75,7 @@ private:
 
     mutable std::mutex clients_mutex_; ///< held while writing, so a closing connection waits for its write
     std::set<mg_connection*> clients_;
+    std::atomic<std::size_t> client_count_{0};
 
     std::mutex frame_mutex_;
     std::condition_variable frame_cv_;
