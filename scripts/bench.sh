@@ -24,3 +24,5 @@ build/bin/bench_can --out bench/results/can.json
 build/bin/bench_osek --out bench/results/osek.json
 # vp.fmu (docs/vp-residual-bus.md, "Measured"): cost of a 2 ms step with two echo vECUs, in process and through FIP; seconds.
 build/bin/bench_vp_fmu --out bench/results/vp_fmu.json
+# Live view (docs/live.md, "Measured"): frames/s at real time, bytes per frame, cost of --live unpaced; ~20 s.
+/usr/bin/python3 bench/live/bench_live.py --cosim build/bin/adas-cosim --system scenarios/city_driver.ssd --out bench/results/live.json

@@ -91,7 +91,7 @@ void live_view::apply_controls(const master::execution& ex)
 
 bool live_view::frame_due() const
 {
-    return clock::now() - last_frame_wall_ >= options_.frame_interval;
+    return clock::now() >= next_frame_wall_;
 }
 
 void live_view::started(const master::execution& ex)
@@ -152,7 +152,10 @@ void live_view::publish(const master::execution& ex, const char* state, const st
     if (!drive_inputs_.empty()) j["driving"] = true;
     if (!error.empty()) j["error"] = error;
     server_.publish(j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
-    last_frame_wall_ = now;
+    // Frames on a fixed wall-clock grid (a late frame does not push the next ones back), so the rate is the
+    // configured one and not one base step less; after a long stall the grid restarts from now.
+    next_frame_wall_ += options_.frame_interval;
+    if (next_frame_wall_ <= now) next_frame_wall_ = now + options_.frame_interval;
     history_.emplace_back(now, ex.time());
 }
 

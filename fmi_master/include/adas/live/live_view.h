@@ -54,8 +54,8 @@ struct live_view_options {
     std::string drive_component; ///< the driver component whose ext_* inputs the page's drive commands set; empty: none
 };
 
-/// Publishes a frame after the first step that ends at least one frame interval (wall time) after the previous
-/// frame, so the browser sees ~25 frames/s whatever the step size; while paused it keeps the co-simulation thread
+/// Publishes a frame after the first step that ends at or after the next point of a wall-clock grid of one frame
+/// interval, so the browser sees 25 frames/s whatever the step size; while paused it keeps the co-simulation thread
 /// inside stepped() and publishes frames of the frozen state. Put it before the pacer in the observer list.
 ///
 /// A frame: {"type":"frame", "frame":N, "state":"running"|"paused"|"finished"|"failed", "t":sim_s, "stop":s,
@@ -91,7 +91,7 @@ private:
     /// The drive inputs, in the order of drive_command's fields (absent ones empty).
     std::vector<std::optional<master::external_input>> drive_inputs_;
     std::uint64_t frame_ = 0;
-    std::chrono::steady_clock::time_point wall_start_, last_frame_wall_;
+    std::chrono::steady_clock::time_point wall_start_, next_frame_wall_;
     std::deque<std::pair<std::chrono::steady_clock::time_point, sim_time>> history_; ///< frames of the last second, for rtf
     std::string json_;
 };
