@@ -127,6 +127,15 @@ def pyplot():
     return plt
 
 
+def save_figure(plt, fig, out, title):
+    """Titles, lays out and writes `fig` to `out` (PNG, 100 dpi), closes it and returns `out`."""
+    fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    fig.savefig(out, dpi=100)
+    plt.close(fig)
+    return out
+
+
 def plot_signals(runs, out_dir, name, title, panels):
     """One figure of signals, the runs overlaid; returns the file written or None when no run has any of them."""
     lines = []  # (panel index, run index, series index, series, run, values)
@@ -161,12 +170,7 @@ def plot_signals(runs, out_dir, name, title, panels):
         if len(ax.get_lines()) > 1:
             ax.legend(fontsize=7, loc="best")
     axes[-1, 0].set_xlabel("time [s]")
-    fig.suptitle(title, fontsize=10)
-    fig.tight_layout()
-    out = out_dir / name
-    fig.savefig(out, dpi=100)
-    plt.close(fig)
-    return out
+    return save_figure(plt, fig, out_dir / name, title)
 
 
 def plot_vp_speed(runs, out_dir):
@@ -197,12 +201,7 @@ def plot_vp_speed(runs, out_dir):
     ax.set_ylabel("CPU model speed [MIPS]\n(guest instructions per wall second)", fontsize=8)
     ax.grid(True, axis="y", alpha=0.3)
     ax.legend(fontsize=7)
-    fig.suptitle("Virtual platform speed (cf. paper Fig. 16)", fontsize=10)
-    fig.tight_layout()
-    out = out_dir / "vp_speed.png"
-    fig.savefig(out, dpi=100)
-    plt.close(fig)
-    return out
+    return save_figure(plt, fig, out_dir / "vp_speed.png", "Virtual platform speed (cf. paper Fig. 16)")
 
 
 class Trace:
@@ -270,12 +269,7 @@ def plot_tasks(traces, out_dir, start_s, span_ms, zoom_us):
             ax.grid(True, axis="x", alpha=0.3)
             ax.set_xlabel(f"time [{unit}]" if col == 0 else f"µs after t = {z0 / 1e9:.6f} s", fontsize=8)
             ax.set_title(f"{tr.run.label}: {tr.ecu}" + ("" if col == 0 else " (zoom)"), fontsize=8)
-    fig.suptitle("OSEK task timeline (cf. paper Fig. 14)", fontsize=10)
-    fig.tight_layout()
-    out = out_dir / "tasks.png"
-    fig.savefig(out, dpi=100)
-    plt.close(fig)
-    return out
+    return save_figure(plt, fig, out_dir / "tasks.png", "OSEK task timeline (cf. paper Fig. 14)")
 
 
 def fmt(v, digits=3):

@@ -320,7 +320,12 @@ int main(int argc, char** argv)
             icount["qemu_args"] = "-icount shift=0,sleep=off";
             const double dt = measure("", r), dt_icount = measure("-icount shift=0,sleep=off", icount);
             r["icount"] = icount;
-            auto cell = [](double t, double mips) { return t < 0 ? std::string("failed | –") : std::to_string(t).substr(0, 5) + " | " + std::to_string(static_cast<long>(mips)); };
+            auto cell = [](double t, double mips) {
+                if (t < 0) return std::string("failed | –");
+                char b[64];
+                std::snprintf(b, sizeof b, "%.3f | %.0f", t, mips);
+                return std::string(b);
+            };
             std::fprintf(stderr, "| %s | %.0f | %s | %s | %.0f |\n", w.name.c_str(), dn, cell(dt, dn / dt / 1e6).c_str(),
                          cell(dt_icount, dn / dt_icount / 1e6).c_str(), vp_mips);
             ref[w.name] = r;
