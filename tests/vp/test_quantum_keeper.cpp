@@ -133,3 +133,61 @@ TEST(SyncStrategy, EmptyQuantaHandOffWithoutHanging)
     for (int i = 0; i < 20000; ++i) p->run_quantum(none, at(std::chrono::microseconds(i)));
     SUCCEED();
 }
+
+TEST(SyncStrategy, RunQuantaRunsTheStepOncePerQuantumInOrder)
+{
+    // Whichever thread arrives last runs the step; every strategy must call it once per quantum, in time order,
+    // and stop exactly when it returns nothing.
+    for (const char* name : {"per-vecu-threads", "single-thread", "adaptive"}) {
+        auto p = make_sync_strategy(name, 3, 3, std::chrono::microseconds(0));
+        std::vector<vecu*> none;
+        std::vector<sim_time> seen;
+        const sync_strategy::boundary_step step = [&](sim_time t) -> std::optional<sim_time> {
+            seen.push_back(t);
+            if (t >= at(std::chrono::microseconds(4999))) return std::nullopt;
+            return t + std::chrono::microseconds(1);
+        };
+        p->run_quanta(none, at(std::chrono::microseconds(0)), step);
+        ASSERT_EQ(seen.size(), 5000u) << name;
+        for (std::size_t i = 0; i < seen.size(); ++i)
+            ASSERT_EQ(seen[i], at(std::chrono::microseconds(static_cast<long>(i)))) << name;
+        // A second chain after the first has ended, then a plain quantum: the workers are back in step.
+        seen.clear();
+        p->run_quanta(none, at(std::chrono::microseconds(4999)), step);
+        EXPECT_EQ(seen.size(), 1u) << name;
+        p->run_quantum(none, at(std::chrono::microseconds(6000)));
+        // Chains of one quantum back to back (a tool stepping quantum by quantum), mixed with plain quanta: no
+        // worker may miss a chain's end or the next publish.
+        const sync_strategy::boundary_step once = [&](sim_time t) -> std::optional<sim_time> {
+            seen.push_back(t);
+            return std::nullopt;
+        };
+        seen.clear();
+        for (int i = 0; i < 3000; ++i) {
+            p->run_quanta(none, at(std::chrono::microseconds(7000 + i)), once);
+            if (i % 3 == 0) p->run_quantum(none, at(std::chrono::microseconds(7000 + i)));
+        }
+        EXPECT_EQ(seen.size(), 3000u) << name;
+    }
+}
+
+TEST(SyncStrategy, RunQuantaRethrowsWhatTheStepThrows)
+{
+    auto p = make_sync_strategy("per-vecu-threads", 2, 2, std::chrono::microseconds(0));
+    std::vector<vecu*> none;
+    int calls = 0;
+    const sync_strategy::boundary_step step = [&](sim_time t) -> std::optional<sim_time> {
+        if (++calls == 100) throw adas::error("boundary failed");
+        return t + std::chrono::microseconds(1);
+    };
+    EXPECT_THROW(p->run_quanta(none, at(std::chrono::microseconds(0)), step), adas::error);
+    EXPECT_EQ(calls, 100);
+    // The strategy is still usable afterwards.
+    calls = 0;
+    const sync_strategy::boundary_step three = [&](sim_time t) -> std::optional<sim_time> {
+        if (++calls == 3) return std::nullopt;
+        return t + std::chrono::microseconds(1);
+    };
+    p->run_quanta(none, at(std::chrono::microseconds(200)), three);
+    EXPECT_EQ(calls, 3);
+}

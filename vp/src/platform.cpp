@@ -76,16 +76,24 @@ void platform::run_until(sim_time t)
 {
     const auto wall0 = std::chrono::steady_clock::now();
     const auto q = config_.quantum.count();
-    while (now_ < t && !finished() && !stop_requested_.load()) {
-        // Boundaries sit at multiples of the quantum, so how a caller slices run_until() does not move them.
-        sim_time end{sim_duration{(now_.time_since_epoch().count() / q + 1) * q}};
-        if (end > t) end = t;
-        strategy_->run_quantum(vecu_ptrs_, end);
+    // Boundaries sit at multiples of the quantum, so how a caller slices run_until() does not move them.
+    const auto next_end = [&](sim_time now) {
+        const sim_time end{sim_duration{(now.time_since_epoch().count() / q + 1) * q}};
+        return end > t ? t : end;
+    };
+    // The boundary without SystemC: the CAN buses exchange their frames, then outputs are flushed in vECU order.
+    // The strategy runs it on whichever thread ended the quantum last; the hooks need this thread, so with hooks
+    // every quantum comes back here.
+    const sync_strategy::boundary_step boundary = [&](sim_time end) -> std::optional<sim_time> {
         now_ = end;
         ++quanta_;
-        // The CAN buses run at the boundary, on this thread, before the tool couplings.
         for (auto* b : bus_ptrs_) b->exchange(now_);
         for (auto* v : vecu_ptrs_) v->end_quantum();
+        if (!hooks_.empty() || now_ >= t || finished() || stop_requested_.load()) return std::nullopt;
+        return next_end(now_);
+    };
+    while (now_ < t && !finished() && !stop_requested_.load()) {
+        strategy_->run_quanta(vecu_ptrs_, next_end(now_), boundary);
         if (!hooks_.empty()) {
             sync_kernel(); // a coupling sees the kernel at the boundary
             for (auto& h : hooks_) h(now_);

@@ -6,6 +6,7 @@
 #include <exception>
 #include <mutex>
 #include <thread>
+#include <utility>
 
 #if defined(__linux__)
 #include <sched.h>
@@ -144,7 +145,107 @@ public:
         if (streak_ > 16 && gain_s_ < 0) switch_mode(true);
     }
 
+    /// The non-adaptive hand-off without the caller in the middle: the thread that finishes its share last runs
+    /// the boundary step and publishes the next quantum itself, so every boundary costs one cross-core hand-off
+    /// instead of two when a worker finishes last. Adaptive mode keeps the per-quantum path (it times the caller).
+    void run_quanta(const std::vector<vecu*>& vecus, sim_time end, const boundary_step& step) override
+    {
+        if (adaptive_) {
+            sync_strategy::run_quanta(vecus, end, step);
+            return;
+        }
+        wait_chain_left();
+        job_vecus_ = &vecus;
+        job_end_ = end;
+        job_step_ = &step;
+        job_chained_ = true;
+        job_active_ = true;
+        std::uint64_t seen = publish();
+        run_chain(0, seen);
+        ++chains_ended_;
+        job_chained_ = false;
+        job_step_ = nullptr;
+        if (step_error_) std::rethrow_exception(std::exchange(step_error_, nullptr));
+        rethrow_vecu_error();
+    }
+
 private:
+    /// Thread k's part of run_quanta(): its share of each quantum, then either the boundary (when it arrives
+    /// last) or a wait for whoever arrives last to publish the next quantum. Returns when the chain ends (or, for
+    /// a worker, when the strategy stops).
+    void run_chain(unsigned k, std::uint64_t& seen)
+    {
+        for (;;) {
+            run_share(k);
+            if (arrived_.fetch_add(1, std::memory_order_acq_rel) + 1 == threads_) {
+                // Last: every other share of this quantum happened before (the arrivals form one release
+                // sequence), and nobody arrives again before the publish below.
+                arrived_.store(0, std::memory_order_relaxed);
+                std::optional<sim_time> next;
+                if (!vecu_failed_.load(std::memory_order_relaxed)) {
+                    try {
+                        next = (*job_step_)(job_end_);
+                    } catch (...) {
+                        step_error_ = std::current_exception();
+                    }
+                }
+                if (next) job_end_ = *next;
+                else job_active_ = false;
+                seen = publish();
+                if (!next) break;
+                continue;
+            }
+            wait_generation(k, seen);
+            if (stop_.load()) return;
+            if (!job_active_) break;
+        }
+        // The end of a chain needs no arrival, so the next generation could follow before a worker has seen this
+        // one: each worker says it has left, and the next publish waits for that (wait_chain_left()).
+        if (k != 0) left_.fetch_add(1, std::memory_order_release);
+    }
+
+    /// Before a publish: every worker has left the previous chain (usually long ago; else a short wait).
+    void wait_chain_left()
+    {
+        left_target_ += chains_ended_ * (threads_ - 1);
+        chains_ended_ = 0;
+        for (unsigned n = 1; left_.load(std::memory_order_acquire) < left_target_; ++n) {
+            if (n < 4096) cpu_relax();
+            else std::this_thread::yield();
+        }
+    }
+
+    /// Waits until the generation moves past `seen` (spin, then block), and takes the new one.
+    void wait_generation(unsigned k, std::uint64_t& seen)
+    {
+        note_cpu(k);
+        spin_then_block(
+            spin_, [&] { return generation_.load(std::memory_order_acquire) != seen; },
+            [&] {
+                for (unsigned j = 0; j < threads_; ++j)
+                    if (j != k && on_my_core(j)) return true;
+                return false;
+            },
+            [&] {
+                std::unique_lock<std::mutex> lk(m_);
+                sleepers_.fetch_add(1);
+                start_cv_.wait(lk, [&] { return generation_.load() != seen; });
+                sleepers_.fetch_sub(1);
+            });
+        seen = generation_.load(std::memory_order_acquire);
+    }
+
+    void rethrow_vecu_error()
+    {
+        vecu_failed_.store(false, std::memory_order_relaxed);
+        for (auto& e : errors_)
+            if (e) {
+                auto ex = e;
+                for (auto& x : errors_) x = nullptr;
+                std::rethrow_exception(ex);
+            }
+    }
+
     void switch_mode(bool sequential)
     {
         sequential_ = sequential;
@@ -154,27 +255,26 @@ private:
 
     void run_parallel(const std::vector<vecu*>& vecus, sim_time end)
     {
+        wait_chain_left();
         job_vecus_ = &vecus;
         job_end_ = end;
         done_target_ += threads_ - 1;
         publish();
         run_share(0);
         wait_done();
-        for (auto& e : errors_)
-            if (e) {
-                auto ex = e;
-                for (auto& x : errors_) x = nullptr;
-                std::rethrow_exception(ex);
-            }
+        rethrow_vecu_error();
     }
 
-    void publish()
+    /// Starts the next generation (a quantum, a chain of quanta, or the stop) and returns its number. Sequentially
+    /// consistent with the sleepers' count, so a waiter going to sleep either sees the new generation or is woken.
+    std::uint64_t publish()
     {
-        generation_.fetch_add(1, std::memory_order_acq_rel);
+        const std::uint64_t g = generation_.fetch_add(1) + 1;
         if (sleepers_.load() > 0) {
             std::lock_guard<std::mutex> lk(m_);
             start_cv_.notify_all();
         }
+        return g;
     }
 
     /// Thread k runs vECUs k, k + threads, ... (a vECU keeps its thread, its core and its caches).
@@ -189,6 +289,7 @@ private:
                 v[i]->run_until(job_end_);
             } catch (...) {
                 errors_[i] = std::current_exception();
+                vecu_failed_.store(true, std::memory_order_relaxed);
             }
         }
         if (adaptive_) busy_s_[k].v = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -225,6 +326,11 @@ private:
                 });
             seen = generation_.load(std::memory_order_acquire);
             if (stop_.load()) return;
+            if (job_chained_) { // a chain cannot end without this worker's arrival: it is still active here
+                run_chain(k, seen);
+                if (stop_.load()) return;
+                continue;
+            }
             run_share(k);
             completed_.fetch_add(1);
             if (caller_sleeping_.load()) {
@@ -274,17 +380,33 @@ private:
     alignas(64) std::atomic<std::uint64_t> generation_{0};
     const std::vector<vecu*>* job_vecus_ = nullptr;
     sim_time job_end_{};
+    const boundary_step* job_step_ = nullptr; ///< run_quanta()'s step, while a chain runs
+    bool job_chained_ = false; ///< this generation belongs to a run_quanta() chain
+    bool job_active_ = false;  ///< the chain goes on (false: the workers wait for the next generation)
     std::uint64_t done_target_ = 0; ///< what completed_ reaches when the workers are done with this quantum
     std::atomic<int> sleepers_{0};
     // What the workers report, on a line of its own.
     alignas(64) std::atomic<std::uint64_t> completed_{0}; ///< worker shares finished, ever
     std::atomic<bool> caller_sleeping_{false};
+    std::atomic<bool> vecu_failed_{false}; ///< a vECU threw in this quantum: the chain ends without its step
+    // Arrivals at the end of a chained quantum, on a line of its own.
+    alignas(64) std::atomic<unsigned> arrived_{0};
+    std::exception_ptr step_error_; ///< what the boundary step threw, rethrown by run_quanta()
+    // Workers that have left a chain, ever, on a line of its own; what it must reach before the next publish.
+    alignas(64) std::atomic<std::uint64_t> left_{0};
+    std::uint64_t left_target_ = 0;
+    std::uint64_t chains_ended_ = 0;
     std::atomic<bool> stop_{false};
     std::mutex m_;
     std::condition_variable start_cv_, done_cv_;
 };
 
 } // namespace
+
+void sync_strategy::run_quanta(const std::vector<vecu*>& vecus, sim_time end, const boundary_step& step)
+{
+    for (std::optional<sim_time> e = end; e; e = step(*e)) run_quantum(vecus, *e);
+}
 
 std::vector<std::string> sync_strategy_names() { return {"per-vecu-threads", "single-thread", "adaptive"}; }
 

@@ -1,9 +1,10 @@
 #pragma once
 /// A virtual platform of N vECUs driven by the SystemC thread in quanta (docs/vp.md). Each quantum: every vECU
-/// runs (on the threads its sync strategy gives it) until its local time reaches the boundary; then the
-/// SystemC kernel advances to it; then, on the SystemC thread, the CAN buses exchange their frames (can.h), outputs
-/// are flushed in vECU order and the boundary hooks run (where a tool coupling exchanges signals). run_until() stops exactly at the requested
-/// time, so an FMU/FIP tool can step the platform.
+/// runs (on the threads its sync strategy gives it) until its local time reaches the boundary; then, on the thread
+/// that finished last, the CAN buses exchange their frames (can.h) and outputs are flushed in vECU order; then, if
+/// there are boundary hooks (where a tool coupling exchanges signals), the SystemC kernel advances to the boundary
+/// and the hooks run on the SystemC thread. run_until() stops exactly at the requested time, so an FMU/FIP tool can
+/// step the platform.
 #include <atomic>
 #include <functional>
 #include <memory>

@@ -4,7 +4,9 @@
 /// shared is exchanged at the boundary by the SystemC thread, so results are bit-identical for every strategy
 /// and thread count (tests/vp/test_determinism.cpp).
 #include <chrono>
+#include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,6 +27,17 @@ public:
     /// Runs every vECU until its local time reaches `end` and returns when all have; an exception thrown on a
     /// vECU's thread is rethrown here (the first in vECU order).
     virtual void run_quantum(const std::vector<vecu*>& vecus, sim_time end) = 0;
+
+    /// The work at a quantum boundary, once every vECU has reached it: takes the boundary's time and returns where
+    /// the next quantum ends, or nothing to hand control back to run_quanta()'s caller. It must not need the
+    /// SystemC thread: it may run on whichever host thread finished its share of the quantum last.
+    using boundary_step = std::function<std::optional<sim_time>(sim_time)>;
+    /// Runs quanta until `step` returns nothing: the first ends at `end`, each later one where `step` said. `step`
+    /// runs exactly once per quantum, after every vECU's part of it and before any of the next (the strategy's
+    /// hand-off orders the memory). Saves the round trip to the caller's thread at every boundary. An exception
+    /// from a vECU or from `step` ends the run and is rethrown here (a vECU's: no `step` for that quantum). The
+    /// default runs run_quantum() and `step` in turn on the caller.
+    virtual void run_quanta(const std::vector<vecu*>& vecus, sim_time end, const boundary_step& step);
 };
 
 /// Creates a strategy:
