@@ -8,6 +8,7 @@
 #include <fstream>
 #include <map>
 #include <numbers>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -449,4 +450,39 @@ TEST(Outputs, VehicleStatesListEveryBackgroundVehicleAsSumoSeesIt)
         EXPECT_NEAR(v[3], libsumo::VehicleType::getLength(id), 0.06);
     }
     EXPECT_GT(by_type.at("car")[3], by_type.at("motorcycle")[3]);
+}
+
+TEST(Outputs, TlsStatesListEveryTrafficLightWithSumosStateString)
+{
+    auto o = options();
+    o.ego_route = {"n1_4-n1_5", "n1_5-n1_6"};
+    traffic_simulation sim(o);
+    const ego_input ego{201.5, 925.0, std::numbers::pi / 2, 0}; // standing
+    sim.start(at_seconds(0), ego);
+    auto ids = libsumo::TrafficLight::getIDList();
+    std::sort(ids.begin(), ids.end());
+    ASSERT_FALSE(ids.empty()); // the city's signalled junctions
+    std::set<std::string> seen_states;
+    for (int round = 0; round < 2; ++round) {
+        const std::string s = sim.tls_states();
+        seen_states.insert(s);
+        std::vector<std::string> got;
+        std::size_t start = 0;
+        while (start < s.size()) {
+            const auto end = std::min(s.find(';', start), s.size());
+            const std::string rec = s.substr(start, end - start);
+            const auto comma = rec.find(',');
+            ASSERT_NE(comma, std::string::npos) << rec;
+            const std::string id = rec.substr(0, comma), state = rec.substr(comma + 1);
+            EXPECT_EQ(state, libsumo::TrafficLight::getRedYellowGreenState(id)) << id;
+            EXPECT_EQ(state.find_first_not_of("rRyYgGsuoO"), std::string::npos) << state;
+            got.push_back(id);
+            start = end + 1;
+        }
+        EXPECT_EQ(got, ids); // every light, sorted by id
+        // Switch the first light to its next phase (the city's lights all start a 30 s phase at 0 s).
+        libsumo::TrafficLight::setPhase(ids.front(), 1);
+        sim.step(step20, ego);
+    }
+    EXPECT_EQ(seen_states.size(), 2u); // the switched light is seen
 }

@@ -92,9 +92,17 @@ TEST(VpFmu, ModelDescriptionListsTheSignalsOfTheDbc)
     EXPECT_EQ(vars["lka_mode"].second, "Integer");
     EXPECT_EQ(vars["engine_rpm"].second, "Real");
     EXPECT_EQ(vars["fwd_lka_mode"].second, "Integer");
-    for (const char* p : {"platform", "quantum", "threads", "strategy", "dbc", "can_bus", "stats_file", "can_trace"})
+    for (const char* p : {"platform", "quantum", "threads", "strategy", "dbc", "can_bus", "stats_file", "can_trace",
+                          "load_period"})
         EXPECT_EQ(vars[p].first, "parameter") << p;
-    EXPECT_EQ(vars.size(), signals + 8);
+    // The live view's vECU load: locals (never connected, not in results.csv by default), eight slots.
+    for (int i = 1; i <= 8; ++i)
+        for (const char* what : {"_mips", "_idle"}) {
+            const std::string n = "ecu" + std::to_string(i) + what;
+            EXPECT_EQ(vars[n].first, "local") << n;
+            EXPECT_EQ(vars[n].second, "Real") << n;
+        }
+    EXPECT_EQ(vars.size(), signals + 9 + 16);
 }
 
 TEST(VpFmu, ToolPrintsTheVariableListOfADbc)
@@ -189,6 +197,51 @@ TEST(VpFmu, InputsTravelAsResidualBusFramesAtTheirCycle)
     const auto col = std::find(head.begin(), head.end(), "vp.steer_adas") - head.begin();
     ASSERT_LT(static_cast<std::size_t>(col), head.size());
     EXPECT_EQ(std::stod(rows.back()[static_cast<std::size_t>(col)]), 0.0);
+    // The wall-clock load variables are locals: results.csv stays deterministic.
+    for (const auto& h : head) EXPECT_EQ(h.find("ecu"), std::string::npos) << h;
+}
+
+TEST(VpFmu, LoadLocalsGiveEachVecusMipsAndIdleShare)
+{
+    adas::test_support::temp_dir d;
+    adas::test::ssd_builder b;
+    b.name = "vp_load";
+    b.stop = 0.1;
+    b.base_step = "0.002";
+    b.component("vp", "vp");
+    const auto ssd = b.write(d);
+    auto run = [&](const std::string& period, const std::string& out) {
+        const auto r = run_command(adas::test::cosim() + " run " + ssd.string() + " -q --out " + (d / out).string() +
+                                   " --param vp.platform=" + adas::vp::test::firmware("wfi_idle").string() +
+                                   " --param vp.load_period=" + period +
+                                   " --record vp.ecu1_mips --record vp.ecu1_idle --record vp.ecu2_mips --record vp.ecu2_idle");
+        EXPECT_EQ(r.exit_code, 0) << r.output;
+        const auto rows = read_csv(d / out / "results.csv");
+        EXPECT_EQ(rows.size(), 52u); // header, t = 0 and 50 steps
+        return rows;
+    };
+    // Measured at every step (any period shorter than a step).
+    const auto rows = run("1e-9", "every_step");
+    ASSERT_GE(rows.size(), 3u);
+    const std::vector<std::string> head = {"time", "vp.ecu1_mips", "vp.ecu1_idle", "vp.ecu2_mips", "vp.ecu2_idle"};
+    ASSERT_EQ(rows[0], head);
+    EXPECT_EQ(std::stod(rows[1][1]), -1.0); // nothing measured before the first step
+    // A step spent entirely in WFI executes nothing (0 MIPS, idle 1); over the run the vECU does execute.
+    double most = 0;
+    for (std::size_t k = 2; k < rows.size(); ++k) {
+        EXPECT_GE(std::stod(rows[k][1]), 0.0) << k;
+        most = std::max(most, std::stod(rows[k][1]));
+        EXPECT_GE(std::stod(rows[k][2]), 0.0) << k;
+        EXPECT_LE(std::stod(rows[k][2]), 1.0) << k;
+        EXPECT_EQ(std::stod(rows[k][3]), -1.0) << k; // the platform has no second vECU
+        EXPECT_EQ(std::stod(rows[k][4]), -1.0) << k;
+    }
+    EXPECT_GT(most, 0.0);
+    // load_period 0 (the default): never measured.
+    for (const auto& row : run("0", "never"))
+        if (row[0] != "time") {
+            EXPECT_EQ(std::stod(row[1]), -1.0);
+        }
 }
 
 TEST(VpFmu, MissingPlatformIsAnErrorThatSaysWhatToSet)

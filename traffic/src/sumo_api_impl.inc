@@ -286,6 +286,17 @@ public:
         select();
         return checked("vehicletype.getLength", [&] { return ::SUMO_NS::VehicleType::getLength(type); });
     }
+    std::vector<std::string> traffic_light_ids() override
+    {
+        select();
+        return checked("trafficlight.getIDList", [&] { return ::SUMO_NS::TrafficLight::getIDList(); });
+    }
+    std::string traffic_light_state(const std::string& id) override
+    {
+        select();
+        return checked("trafficlight.getRedYellowGreenState",
+                       [&] { return ::SUMO_NS::TrafficLight::getRedYellowGreenState(id); });
+    }
 
 private:
     void select() const

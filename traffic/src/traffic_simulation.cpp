@@ -355,6 +355,22 @@ std::string traffic_simulation::vehicle_states()
     return out;
 }
 
+std::string traffic_simulation::tls_states()
+{
+    if (!tls_ids_) {
+        tls_ids_ = api_->traffic_light_ids();
+        std::sort(tls_ids_->begin(), tls_ids_->end());
+    }
+    std::string out;
+    for (const auto& id : *tls_ids_) {
+        if (!out.empty()) out += ';';
+        out += id;
+        out += ',';
+        out += api_->traffic_light_state(id);
+    }
+    return out;
+}
+
 void traffic_simulation::read_outputs(const ego_input& ego)
 {
     int ego_counted = ego_in_net_ ? 1 : 0;

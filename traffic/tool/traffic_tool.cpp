@@ -42,7 +42,7 @@ public:
         v.bind("leader_range", p_.leader_range).parameter().unit("m");
         v.bind("sumo_args", p_.sumo_args).parameter().description("more SUMO options");
         v.bind("vehicle_states_period", p_.vehicle_states_period).parameter().unit("s")
-            .description("how often vehicle_states is refreshed; 0 never (the live view sets it)");
+            .description("how often vehicle_states and tls_states are refreshed; 0 never (the live view sets it)");
 
         v.bind("ego_x", ego_.x).input().unit("m");
         v.bind("ego_y", ego_.y).input().unit("m");
@@ -60,6 +60,7 @@ public:
         v.bind("mean_speed", out_.mean_speed).output().unit("m/s");
         v.bind("ego_collisions", out_.ego_collisions).output();
         v.bind("vehicle_states", vehicle_states_).local().description("background vehicles for the live view");
+        v.bind("tls_states", tls_states_).local().description("every traffic light's state for the live view");
     }
 
     void instantiate(const fip::instance_info& info) override { resource_dir_ = info.resource_dir; }
@@ -124,15 +125,18 @@ public:
         ego_ = ego_input{};
         out_ = traffic_outputs{};
         vehicle_states_.clear();
+        tls_states_.clear();
         next_states_ = {};
     }
 
 private:
-    /// The live view's list of vehicles, rebuilt only every vehicle_states_period (it costs SUMO calls per vehicle).
+    /// The live view's lists of vehicles and traffic lights, rebuilt only every vehicle_states_period (they cost
+    /// SUMO calls per vehicle and per light).
     void refresh_vehicle_states(sim_time now, bool first)
     {
         if (!(p_.vehicle_states_period > 0) || (!first && now < next_states_)) return;
         vehicle_states_ = sim_->vehicle_states();
+        tls_states_ = sim_->tls_states();
         next_states_ = now + from_seconds(p_.vehicle_states_period);
     }
 
@@ -155,6 +159,7 @@ private:
         double vehicle_states_period = 0;
     } p_;
     std::string vehicle_states_;
+    std::string tls_states_;
     sim_time next_states_{};
 
     ego_input ego_;

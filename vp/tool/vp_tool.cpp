@@ -5,6 +5,8 @@
 //
 //   adas-vp-tool --dbc adas.dbc --fip ENDPOINT       what vp.fmu runs
 //   adas-vp-tool --variables adas.dbc [-o vp.json]   the FMU's variable list (fip-package input), built from the DBC
+#include <array>
+#include <chrono>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -69,6 +71,13 @@ std::string signal_description(const vp::dbc::message& m, const vp::dbc::signal&
     return d + "CAN " + hex_id(m) + " " + m.name + " (" + m.transmitter + ")";
 }
 
+/// How many vECUs get live load variables (`ecu1_mips`, `ecu1_idle`, … `ecu8_idle`): the i-th vECU of the platform
+/// file, whatever its name; the slots of vECUs the platform does not have stay -1.
+constexpr std::size_t load_slots = 8;
+
+/// The name of load slot `i` (from 0): "ecu<i+1>_<what>".
+std::string load_name(std::size_t i, const char* what) { return "ecu" + std::to_string(i + 1) + "_" + what; }
+
 /// The tool's parameters with their start values (the variable list says the same).
 struct parameters {
     std::string platform;
@@ -79,6 +88,7 @@ struct parameters {
     std::string can_bus;
     std::string stats_file;
     std::string can_trace;
+    double load_period = 0;
 };
 
 /// The variable list fip-package turns into vp.fmu's modelDescription.xml.
@@ -104,6 +114,21 @@ json variable_list(const vp::dbc::database& db)
                     {"description", "write run statistics as JSON here at terminate; empty: none"}});
     vars.push_back(json{{"name", "can_trace"}, {"type", "String"}, {"causality", "parameter"}, {"start", p.can_trace},
                     {"description", "write the residual bus's frames in candump log format here; empty: none"}});
+    vars.push_back(json{{"name", "load_period"}, {"type", "Real"}, {"causality", "parameter"}, {"start", p.load_period},
+                    {"unit", "s"},
+                    {"description", "wall seconds over which ecuN_mips and ecuN_idle are measured; 0 never (adas-cosim "
+                                    "run --live sets 0.5)"}});
+    for (std::size_t i = 0; i < load_slots; ++i) {
+        vars.push_back(json{{"name", load_name(i, "mips")}, {"type", "Real"}, {"causality", "local"},
+                            {"variability", "continuous"}, {"start", -1.0},
+                            {"description", "host MIPS of the platform's vECU " + std::to_string(i + 1) +
+                                                " over the last load_period of wall time (live view; -1: no such vECU "
+                                                "or load_period 0)"}});
+        vars.push_back(json{{"name", load_name(i, "idle")}, {"type", "Real"}, {"causality", "local"},
+                            {"variability", "continuous"}, {"start", -1.0},
+                            {"description", "share of the simulated cycles vECU " + std::to_string(i + 1) +
+                                                " spent idle (WFI) in the same window; -1 as for its mips"}});
+    }
     const vp::residual_bus rbs(db); // checks the node and unique names
     for (const auto& e : rbs.endpoints()) {
         const auto t = fmi_type(*e.signal, db.source);
@@ -174,6 +199,11 @@ public:
         v.bind("can_bus", p_.can_bus).parameter();
         v.bind("stats_file", p_.stats_file).parameter();
         v.bind("can_trace", p_.can_trace).parameter();
+        v.bind("load_period", p_.load_period).parameter().unit("s");
+        for (std::size_t i = 0; i < load_slots; ++i) {
+            v.bind(load_name(i, "mips"), load_[i].mips).local();
+            v.bind(load_name(i, "idle"), load_[i].idle).local();
+        }
         for (std::size_t i = 0; i < signals_.size(); ++i) {
             const auto& s = signals_[i];
             double& value = values_[i];
@@ -249,6 +279,10 @@ public:
             if (b < step_end_) rbs_->send_due(b);
         });
         publish();
+        if (p_.load_period < 0) throw error("load_period " + std::to_string(p_.load_period) + " s must be >= 0 (0: never)");
+        for (auto& l : load_) l = load_slot{};
+        load_wall_ = std::chrono::steady_clock::now();
+        sample_load(true);
         std::string what = "platform " + pf.string() + ": " + std::to_string(cfg.vecus.size()) + " vECU(s), quantum " +
                            std::to_string(to_seconds(cfg.quantum) * 1e6) + " us, " + platform_->strategy().name() + ", " +
                            std::to_string(platform_->strategy().threads()) + " thread(s); residual bus on " + bus_->name() +
@@ -275,6 +309,7 @@ public:
         }
         rbs_->deliver(end);
         publish();
+        if (p_.load_period > 0) sample_load(false);
     }
 
     void terminate() override
@@ -307,6 +342,29 @@ private:
         bool input;
         fip::value_type type;
     };
+
+    /// The live load variables: per vECU the instructions per wall second and the idle share of the simulated cycles
+    /// since the last sample, once at least load_period of wall time has passed (a clock read per step otherwise).
+    void sample_load(bool first)
+    {
+        const auto now = std::chrono::steady_clock::now();
+        const double wall = std::chrono::duration<double>(now - load_wall_).count();
+        if (!first && wall < p_.load_period) return;
+        const auto& vecus = platform_->vecus();
+        for (std::size_t i = 0; i < load_slots && i < vecus.size(); ++i) {
+            const auto s = vecus[i]->stats();
+            load_slot& l = load_[i];
+            if (!first) {
+                const auto cycles = s.cycles - l.cycles;
+                l.mips = static_cast<double>(s.instructions - l.instructions) / wall / 1e6;
+                l.idle = cycles ? static_cast<double>(s.idle_cycles - l.idle_cycles) / static_cast<double>(cycles) : 1.0;
+            }
+            l.instructions = s.instructions;
+            l.cycles = s.cycles;
+            l.idle_cycles = s.idle_cycles;
+        }
+        load_wall_ = now;
+    }
 
     void publish()
     {
@@ -367,6 +425,13 @@ private:
     sim_time start_{};
     sim_time step_end_{};
     bool stopped_reported_ = false;
+    /// A vECU's load variables and the counters of the last sample.
+    struct load_slot {
+        double mips = -1, idle = -1;
+        std::uint64_t instructions = 0, cycles = 0, idle_cycles = 0;
+    };
+    std::array<load_slot, load_slots> load_{};
+    std::chrono::steady_clock::time_point load_wall_{};
     std::unique_ptr<vp::residual_bus> rbs_;
     std::unique_ptr<vp::platform> platform_;
     std::unique_ptr<vp::can_bus> own_bus_;

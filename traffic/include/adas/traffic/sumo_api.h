@@ -137,6 +137,10 @@ public:
     virtual std::string vehicle_type(const std::string& id) = 0;
     /// vehicletype.getLength [m].
     virtual double vehicle_type_length(const std::string& type) = 0;
+    /// trafficlight.getIDList.
+    virtual std::vector<std::string> traffic_light_ids() = 0;
+    /// trafficlight.getRedYellowGreenState: one character per link of the light (r, y, g, G, s, u, o, O).
+    virtual std::string traffic_light_state(const std::string& id) = 0;
 };
 
 /// A not yet started sumo_api of the given kind.

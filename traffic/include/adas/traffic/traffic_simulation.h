@@ -101,6 +101,10 @@ public:
     /// ';', x/y the front bumper's centre in net coordinates [m, 2 decimals], yaw [rad, 0 = east, CCW, 3 decimals],
     /// length of the vType [m]. The ego is left out. Costs three SUMO calls per vehicle: call it at a frame rate.
     std::string vehicle_states();
+    /// Every traffic light now, for the live view (docs/live.md): records "id,state" joined by ';', the id of the
+    /// light (SUMO's tlLogic, usually its junction's id) and SUMO's red-yellow-green state, one character per link
+    /// index (r red, y yellow, g/G green, s, u, o, O as in SUMO). Sorted by id; the ids are read once and cached.
+    std::string tls_states();
     /// Simulated time of SUMO (start time plus the steps taken).
     sim_time time() const noexcept { return now_; }
     /// The configuration as checked.
@@ -131,6 +135,7 @@ private:
     sumo_config config_;
     std::unique_ptr<sumo_api> api_;
     std::unordered_map<std::string, double> type_length_; ///< vehicle_states' cache of vType lengths
+    std::optional<std::vector<std::string>> tls_ids_;     ///< tls_states' cache of the traffic lights' ids
     sim_time now_{};
     traffic_outputs out_;
     std::vector<std::string> ego_route_;
