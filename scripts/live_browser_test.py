@@ -3,8 +3,13 @@
 page in Debian's headless chromium, drives it through the DevTools protocol (the WebSocket client of
 live_client.py), and checks that the page draws the road network, the ego and SUMO's vehicles, that frames keep
 arriving, and that pressing space pauses (the simulated time holds) and resumes the run. Saves a screenshot.
+With --paused the run starts paused (--live-paused) and space starts it; with --vecus the panel must show the
+vp FMU's per-vECU MIPS; with --lights the traffic lights must be drawn; with --finished the page must show
+`finished` after the run (the server lingers) and the frame rate over the whole run is printed.
 
     scripts/live_browser_test.py --out /tmp/live --run build/bin/adas-cosim scenarios/city_driver.ssd --stop 8
+    scripts/live_browser_test.py --paused --vecus --lights --finished --out /tmp/scd \
+        --run build/bin/adas-cosim scenarios/city_scd.ssd --stop 20 --out /tmp/scd/run
 
 Prints a JSON summary (with the frames per second the page counted: shown, not asserted); exit status 0 when every
 check passed, 77 when chromium is not installed (ctest: skipped). Standard library only. docs/live.md.
@@ -84,6 +89,10 @@ def main():
                     help="run with --live-drive, hold the throttle key for 1.5 s and check driver.throttle in results.csv")
     ap.add_argument("--replay-check", action="store_true",
                     help="with --drive and --record-drive LOG in the run: replay LOG and compare the results columns")
+    ap.add_argument("--paused", action="store_true", help="start with --live-paused; space starts the run")
+    ap.add_argument("--vecus", action="store_true", help="the panel must show per-vECU MIPS (a system with vp.fmu)")
+    ap.add_argument("--lights", action="store_true", help="the page must draw the traffic lights' states")
+    ap.add_argument("--finished", action="store_true", help="wait for the run's end: the page must show 'finished'")
     ap.add_argument("--run", nargs=argparse.REMAINDER, required=True, help="adas-cosim SYSTEM [options] (with --out DIR)")
     a = ap.parse_args()
     if not os.access(a.chromium, os.X_OK):
@@ -91,7 +100,7 @@ def main():
         return 77
     os.makedirs(a.out, exist_ok=True)
 
-    extra = ["--live", "0", "-q"] + (["--live-drive"] if a.drive else [])
+    extra = ["--live", "0", "-q"] + (["--live-drive"] if a.drive else []) + (["--live-paused"] if a.paused else [])
     sim = subprocess.Popen([a.run[0], "run"] + a.run[1:] + extra, stdout=subprocess.PIPE, text=True)
     url = None
     for line in sim.stdout:
@@ -121,6 +130,16 @@ def main():
                 time.sleep(0.25)
             return json.loads(live() or "null")
 
+        if a.paused:
+            # Started paused: frames arrive, the simulated time stays 0 until space.
+            p0 = wait_until(lambda s: s["frames"] >= 10 and s["state"] == "paused", 30)
+            summary["started_paused"] = p0["state"] == "paused" and p0.get("t") == 0
+            if not summary["started_paused"]:
+                failures.append("--live-paused: the page did not show a paused run at t = 0")
+            dt.press(" ", "Space", 32)
+            wait_until(lambda s: s["state"] == "running", 10)
+        s0 = wait_until(lambda s: True, 30)  # the page has loaded
+        run_frames0, run_wall0 = (s0 or {"frames": 0})["frames"], time.monotonic()
         max_fps = 0
         s = wait_until(lambda s: s["frames"] >= 50 and s["ego"] and s["lanes"] > 0 and s["vehicles"] > 0)
         for _ in range(8):  # the fps the page counts, over two more seconds
@@ -136,6 +155,16 @@ def main():
             failures.append("the page drew no lanes")
         if s["vehicles"] == 0:
             failures.append("the page drew no background vehicles")
+        if a.lights:
+            s = wait_until(lambda s: s["signalsLit"] > 0, 10)
+            summary.update(lights=s["lights"], signals_lit=s["signalsLit"])
+            if s["signalsLit"] == 0:
+                failures.append("the page drew no traffic lights")
+        if a.vecus:
+            s = wait_until(lambda s: any(v.get("mips", 0) > 0 for v in s["vecus"].values()), 10)
+            summary["vecus"] = s["vecus"]
+            if not any(v.get("mips", 0) > 0 for v in s["vecus"].values()):
+                failures.append("the panel shows no vECU MIPS")
 
         dt.press(" ", "Space", 32)  # the page's key for pause / resume
         p = wait_until(lambda s: s["state"] == "paused", 10)
@@ -163,6 +192,31 @@ def main():
             time.sleep(1.5)
             summary["page_throttle"] = json.loads(live())["drive"]["throttle"]
             dt.key("keyUp", "ArrowUp", "ArrowUp", 38)
+        if a.finished:
+            # The whole run at the pacing: frames the page counted per wall second, then the final state.
+            fps_seen, rtf_seen = [], []
+            end = time.monotonic() + 300
+            while time.monotonic() < end:
+                s = json.loads(live())
+                if s["state"] == "finished":
+                    break
+                if sim.poll() is not None:  # ended, and the page never saw 'finished'
+                    break
+                fps_seen.append(s["fps"])
+                if s["state"] == "running" and s.get("rtf"):
+                    rtf_seen.append(s["rtf"])
+                time.sleep(0.5)
+            summary["page_fps_mean"] = round((s["frames"] - run_frames0) / (time.monotonic() - run_wall0), 1)
+            summary["page_fps_min"] = min(fps_seen[2:] or fps_seen or [0])  # after the first second
+            summary["max_fps"] = max([summary.get("max_fps", 0)] + fps_seen)
+            summary["rtf_median"] = round(sorted(rtf_seen)[len(rtf_seen) // 2], 3) if rtf_seen else None
+            summary["final_state"] = s["state"]
+            summary["final_t"] = s.get("t")
+            if s["state"] != "finished":
+                failures.append("the page did not show 'finished' after the run")
+            shot = dt.call("Page.captureScreenshot", format="png")
+            with open(os.path.join(a.out, "live.png"), "wb") as f:
+                f.write(base64.b64decode(shot["data"]))
     except Exception as e:  # a failure to talk to chromium is a test failure with its reason
         failures.append(f"{type(e).__name__}: {e}")
     finally:
@@ -170,6 +224,8 @@ def main():
             browser.terminate()
             browser.wait()
         shutil.rmtree(profile, ignore_errors=True)
+    if failures and sim.poll() is None:
+        sim.terminate()  # a failed check must not leave a paused run waiting
     summary["exit"] = sim.wait(timeout=300)
     if summary["exit"] != 0:
         failures.append(f"adas-cosim exited with {summary['exit']}")

@@ -117,6 +117,7 @@ def main():
     net = json.loads(urllib.request.urlopen(url + "net.json", timeout=10).read())
     summary["lanes"] = len(net["lanes"])
     summary["junctions"] = len(net["junctions"])
+    summary["signals"] = len(net.get("signals", []))
 
     ws = WebSocket(host, int(port))
     frames = []
@@ -158,6 +159,18 @@ def main():
             summary["vehicle_types"] = sorted({r[0] for r in recs})
             if any(len(r) != 5 for r in recs):
                 failures.append("a vehicle record is not type,x,y,yaw,length")
+        lights = [f for f in frames if f.get("tls")]
+        summary["frames_with_lights"] = len(lights)
+        if lights:
+            # "id,state;…": every signal of net.json finds its light and its link index in the state string.
+            states = dict(r.split(",", 1) for r in lights[-1]["tls"].split(";"))
+            summary["lights"] = len(states)
+            if any(set(st) - set("rRyYgGsuoO") for st in states.values()):
+                failures.append("a traffic-light state has a character SUMO does not use")
+            if any(g["tl"] not in states or g["i"] >= len(states[g["tl"]]) for g in net.get("signals", [])):
+                failures.append("a signal of net.json has no state in tls")
+        elif net.get("signals") and vehicles:
+            failures.append("traffic lights in net.json but no frame with their states (tls)")
         for k in ("type", "frame", "state", "t", "stop", "wall", "rtf", "speed", "steps", "signals"):
             if k not in last:
                 failures.append("frame without '" + k + "'")

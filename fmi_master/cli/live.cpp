@@ -1,7 +1,11 @@
 #include "live.h"
 
+#include <algorithm>
+#include <cctype>
+#include <chrono>
 #include <filesystem>
 #include <iostream>
+#include <thread>
 
 #include "adas/core/error.h"
 #include "adas/fmi/fmu_package.h"
@@ -40,6 +44,24 @@ void add_live_options(CLI::App* run, live_args& args)
                   "With --live: drive from the page's keys (the driver component's source=external; docs/live.md)");
     run->add_option("--live-fps", args.fps, "Live view frames per second of wall time (default 25)")
         ->check(CLI::Range(1, 100));
+    run->add_flag("--live-paused", args.paused,
+                  "With --live: start paused, so the page can be opened first (its Pause/Resume button or space starts the run)");
+    run->add_option("--live-linger", args.linger,
+                    "With --live: seconds the page stays served after the run while a browser is connected (default 2)")
+        ->check(CLI::Range(0.0, 3600.0));
+}
+
+std::vector<std::string> live_port_default(int argc, const char* const* argv)
+{
+    std::vector<std::string> out(argv, argv + argc);
+    for (std::size_t i = 1; i + 1 < out.size(); ++i) {
+        if (out[i] != "--live") continue;
+        const std::string& next = out[i + 1];
+        const bool port = !next.empty() && next.size() <= 5 &&
+                          std::all_of(next.begin(), next.end(), [](unsigned char c) { return std::isdigit(c); });
+        if (!port && !next.starts_with("-")) out[i] = "--live=8080";
+    }
+    return out;
 }
 
 std::vector<std::string> live_parameters(live_args& args, const ssp::system_structure& system)
@@ -50,6 +72,16 @@ std::vector<std::string> live_parameters(live_args& args, const ssp::system_stru
         if (!pkg->description().find("vehicle_states_period") || !pkg->description().find("vehicle_states")) continue;
         out.push_back(c.name + ".vehicle_states_period=" + std::to_string(1.0 / args.fps));
         if (args.vehicles_variable.empty()) args.vehicles_variable = c.name + ".vehicle_states";
+    }
+    // vp.fmu's vECU load (wall-clock MIPS, idle share): locals, so never in results.csv, sampled every 0.5 s.
+    for (const auto& c : system.components) {
+        const auto pkg = fmi::fmu_package::open(c.source);
+        const auto& md = pkg->description();
+        if (!md.find("load_period") || !md.find("ecu1_mips")) continue;
+        out.push_back(c.name + ".load_period=0.5");
+        for (const auto& v : md.variables)
+            if (v.causality_ == fmi::causality::local && (v.name.ends_with("_mips") || v.name.ends_with("_idle")))
+                args.local_signals.push_back(c.name + "." + v.name);
     }
     if (args.drive) {
         for (const auto& c : system.components) {
@@ -86,8 +118,19 @@ live_session::live_session(const live_args& args, const ssp::system_structure& s
     vo.frame_interval = std::chrono::milliseconds(1000 / args.fps);
     vo.vehicles_variable = args.vehicles_variable;
     vo.drive_component = args.drive_component;
+    vo.local_signals = args.local_signals;
     view_ = std::make_unique<live::live_view>(ex, *server_, control_, pacer, cancel, vo);
+    linger_s_ = args.linger;
+    if (args.paused) control_.handle(R"({"cmd":"pause"})");
     std::cout << "adas-cosim: live view at " << server_->url() << std::endl;
+    if (args.paused) std::cout << "adas-cosim: paused until Resume (or space) on the page" << std::endl;
+}
+
+void live_session::linger(const std::atomic<bool>* cancel)
+{
+    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(linger_s_);
+    while (server_->clients() > 0 && std::chrono::steady_clock::now() < until && !(cancel && cancel->load()))
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
 }
 
 } // namespace adas::cli

@@ -23,14 +23,20 @@ struct live_args {
     std::string vehicles_variable;      ///< "component.vehicle_states", found by live_parameters()
     bool drive = false;                 ///< --live-drive: the page drives the driver component
     std::string drive_component;        ///< the component with source + ext_* inputs, found by live_parameters()
+    std::vector<std::string> local_signals; ///< locals the page shows (vp.fmu's ecuN_mips/idle), found by live_parameters()
+    bool paused = false;                ///< --live-paused: start paused (the page's Resume starts the run)
+    double linger = 2;                  ///< --live-linger: seconds the server stays up after the run while a page is connected
     bool enabled() const { return port >= 0; }
 };
 
-/// Adds --live [PORT], --live-address, --live-net and --live-fps to the run subcommand.
+/// Adds --live [PORT], --live-address, --live-net, --live-fps, --live-drive, --live-paused and --live-linger to the
+/// run subcommand.
 void add_live_options(CLI::App* run, live_args& args);
 
 /// Start values the live view needs: every component whose FMU has `vehicle_states_period` (traffic.fmu) refreshes
-/// its `vehicle_states` at the frame rate. Remembers the first such variable in `args.vehicles_variable`.
+/// its `vehicle_states` and `tls_states` at the frame rate (the first such variable remembered in
+/// `args.vehicles_variable`); every component whose FMU has `load_period` and `ecu1_mips` (vp.fmu) measures its
+/// vECUs' load every 0.5 s (its `ecuN_mips`/`ecuN_idle` locals added to `args.local_signals`).
 /// With --live-drive also `<driver>.source=external` for the first component with `source` and `ext_throttle`
 /// (remembered in `args.drive_component`); throws adas::error when there is none.
 std::vector<std::string> live_parameters(live_args& args, const ssp::system_structure& system);
@@ -42,11 +48,20 @@ public:
                  master::execution& ex, master::realtime_pacer& pacer, const std::atomic<bool>* cancel);
     /// The observer to add to the run (before the pacer).
     master::observer* observer() { return view_.get(); }
+    /// After the run: keeps the server up for --live-linger seconds while a page is connected, so it shows the
+    /// final frame (`finished` or `failed`); returns at once without a page or when `cancel` is set.
+    void linger(const std::atomic<bool>* cancel);
 
 private:
+    double linger_s_ = 0;
     live::live_control control_;
     std::unique_ptr<live::live_server> server_;
     std::unique_ptr<live::live_view> view_;
 };
+
+/// `--live PATH` means `--live=8080 PATH`: CLI11 would take a following argument as the optional port (and then
+/// reject it), so a `--live` whose next argument is not a port number gets the default port written out. Returns
+/// the arguments (argv[0] included) to parse.
+std::vector<std::string> live_port_default(int argc, const char* const* argv);
 
 } // namespace adas::cli

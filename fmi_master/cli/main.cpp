@@ -92,6 +92,7 @@ int run_command(run_args& a)
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
     adas::master::run_to_end(ex, observers, &g_cancel);
+    if (live) live->linger(&g_cancel);
     if (!a.quiet)
         std::cout << "adas-cosim: " << ex.steps() << " steps to t=" << adas::to_seconds(ex.time()) << " s; results in "
                   << out.string() << "/results.csv, summary.json\n";
@@ -177,7 +178,11 @@ int main(int argc, char** argv)
     adas::cli::report_args rp;
     auto* report = adas::cli::add_report_command(app, rp);
 
-    CLI11_PARSE(app, argc, argv);
+    // `--live a.ssd`: the port is optional, so give the default port before CLI11 reads the file name as one.
+    const auto args = adas::cli::live_port_default(argc, argv);
+    std::vector<const char*> args_c;
+    for (const auto& a : args) args_c.push_back(a.c_str());
+    CLI11_PARSE(app, argc, args_c.data());
     try {
         if (*run) return run_command(ra);
         if (*sweep) return adas::cli::sweep_command(sa);

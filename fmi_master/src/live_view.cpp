@@ -71,12 +71,19 @@ live_view::live_view(master::execution& ex, live_server& server, live_control& c
             throw error("live view: component '" + options_.drive_component +
                         "' has no ext_throttle/ext_brake/ext_steer/ext_lka_mode/ext_lane_select/ext_gear_cmd inputs to drive");
     }
-    if (options_.vehicles_variable.empty()) return;
-    try {
-        vehicles_ = ex.add_probe(options_.vehicles_variable);
-    } catch (const std::exception&) {
-        // A system without SUMO traffic (or an older traffic.fmu): the page shows no background vehicles.
-    }
+    // A system without SUMO traffic or the VP (or older FMUs): the page shows no vehicles, lights or loads.
+    auto probe = [&](const std::string& name) -> std::optional<master::probe> {
+        if (name.empty()) return std::nullopt;
+        try {
+            return ex.add_probe(name);
+        } catch (const std::exception&) {
+            return std::nullopt;
+        }
+    };
+    vehicles_ = probe(options_.vehicles_variable);
+    tls_ = probe(options_.tls_variable);
+    for (const auto& name : options_.local_signals)
+        if (auto p = probe(name); p && p->type != fmi::var_type::string) locals_.push_back(*p);
 }
 
 void live_view::apply_controls(const master::execution& ex)
@@ -97,22 +104,29 @@ bool live_view::frame_due() const
 void live_view::started(const master::execution& ex)
 {
     wall_start_ = clock::now();
-    publish(ex, "running");
+    next_frame_wall_ = wall_start_;
+    // Started paused (--live-paused): the page shows t = 0 until a resume.
+    hold_while_paused(ex);
+    if (frame_due()) publish(ex, "running");
 }
 
 void live_view::stepped(const master::execution& ex)
 {
     apply_controls(ex);
-    if (control_.paused()) {
-        // Hold the co-simulation between two steps; frames keep coming so the page shows the pause.
-        while (control_.paused() && !(cancel_ && cancel_->load())) {
-            if (frame_due()) publish(ex, "paused");
-            std::this_thread::sleep_for(std::chrono::milliseconds(5));
-            apply_controls(ex);
-        }
-        pacer_.restart(ex);
-    }
+    hold_while_paused(ex);
     if (frame_due()) publish(ex, "running");
+}
+
+void live_view::hold_while_paused(const master::execution& ex)
+{
+    if (!control_.paused()) return;
+    // Hold the co-simulation between two steps; frames keep coming so the page shows the pause.
+    while (control_.paused() && !(cancel_ && cancel_->load())) {
+        if (frame_due()) publish(ex, "paused");
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+        apply_controls(ex);
+    }
+    pacer_.restart(ex);
 }
 
 void live_view::finished(const master::execution& ex, const std::string& error)
@@ -140,15 +154,18 @@ void live_view::publish(const master::execution& ex, const char* state, const st
     j["speed"] = pacer_.speed();
     j["clients"] = server_.clients();
     auto& sig = j["signals"] = nlohmann::json::object();
-    for (const auto& p : ex.probes()) {
+    auto sample = [&](const master::probe& p) {
         switch (p.type) {
         case fmi::var_type::real: sig[p.name] = ex.real(p); break;
         case fmi::var_type::integer: sig[p.name] = ex.integer(p); break;
         case fmi::var_type::boolean: sig[p.name] = ex.boolean(p) ? 1 : 0; break;
         default: break;
         }
-    }
+    };
+    for (const auto& p : ex.probes()) sample(p);
+    for (const auto& p : locals_) sample(p);
     if (vehicles_) j["vehicles"] = ex.string(*vehicles_);
+    if (tls_) j["tls"] = ex.string(*tls_);
     if (!drive_inputs_.empty()) j["driving"] = true;
     if (!error.empty()) j["error"] = error;
     server_.publish(j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));

@@ -51,4 +51,15 @@ if(TARGET traffic_fmu AND TARGET vehicle_fmu AND TARGET driver_fmu)
             --record-drive ${CMAKE_CURRENT_BINARY_DIR}/live_browser/drive.log
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(live_browser PROPERTIES TIMEOUT 180 SKIP_RETURN_CODE 77)
+  # A person's acceptance run of the default scenario with the VP (city_scd) at real time: started paused
+  # (--live-paused) and started from the page, the panel shows each vECU's MIPS, the traffic lights are drawn, the
+  # page shows "finished" after 20 s of simulated time; the frame rate the page received is printed, not asserted.
+  if(TARGET vp_fmu)
+    add_test(NAME live_city_scd
+      COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/live_browser_test.py --paused --vecus --lights --finished
+              --out ${CMAKE_CURRENT_BINARY_DIR}/live_city_scd
+              --run $<TARGET_FILE:adas-cosim> scenarios/city_scd.ssd --stop 20 --out ${CMAKE_CURRENT_BINARY_DIR}/live_city_scd/run
+      WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties(live_city_scd PROPERTIES TIMEOUT 180 SKIP_RETURN_CODE 77)
+  endif()
 endif()

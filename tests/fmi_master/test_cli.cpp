@@ -164,3 +164,18 @@ TEST(Cli, RealtimePacingTakesAtLeastTheSimulatedTime)
     EXPECT_GE(s["wall_s"].get<double>(), 0.29);
     EXPECT_TRUE(s.contains("realtime_overruns"));
 }
+
+TEST(Cli, LiveWithoutAPortBeforeTheSystemFileTakesTheDefaultPort)
+{
+    // `--live a.ssd --stop …`: the file is the system, not --live's optional port. The run gets as far as the
+    // server, which cannot listen on an address that does not exist (so no port of the machine is taken).
+    temp_dir d;
+    ssd_builder b;
+    b.component("g", "gain");
+    const auto ssd = b.write(d, "g.ssd");
+    const auto r = run_command(cosim() + " run --live " + ssd.string() + " --stop 0.01 --live-address 256.0.0.1 --out " +
+                               (d / "o").string());
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("256.0.0.1:8080"), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find("--live:"), std::string::npos) << r.output; // no CLI11 complaint about the port
+}

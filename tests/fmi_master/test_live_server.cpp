@@ -293,6 +293,57 @@ TEST(LiveView, FramesOfARunFollowTheDocumentAndAPauseHoldsSimulatedTime)
     EXPECT_NE(last.value("error", "").find("interrupted"), std::string::npos);
 }
 
+TEST(LiveView, StartedPausedItHoldsTimeZeroAndSamplesUnrecordedVariables)
+{
+    temp_dir d;
+    ssd_builder b;
+    b.component("clock", "clock").component("gain", "gain", 1, {{"k", "3"}});
+    b.connect("clock.time", "gain.u");
+    b.stop = 0.5;
+    b.base_step = "0.01";
+    const auto sys = ssp::load_system_structure(b.write(d));
+    master::execution ex(sys, {});
+    live::live_control control;
+    live::live_server server(options_for(d), [&](const std::string& m) { control.handle(m); });
+    master::realtime_pacer pacer(0.0); // unpaced once resumed
+    std::atomic<bool> cancel{false};
+    live::live_view_options vo;
+    vo.frame_interval = 20ms;
+    vo.local_signals = {"gain.k", "gain.no_such_variable"}; // a parameter: not recorded; unknown names are skipped
+    live::live_view view(ex, server, control, pacer, &cancel, vo);
+    for (const auto& p : ex.probes()) EXPECT_NE(p.name, "gain.k"); // not a results.csv column
+    control.handle(R"({"cmd":"pause"})"); // --live-paused
+    ws_client client(server.port());
+    for (int i = 0; i < 2000 && server.clients() == 0; ++i) std::this_thread::sleep_for(5ms);
+    ASSERT_EQ(server.clients(), 1u);
+
+    std::string failure;
+    std::thread runner([&] {
+        master::observer* obs[] = {&view, &pacer};
+        try {
+            master::run_to_end(ex, obs, &cancel);
+        } catch (const std::exception& e) {
+            failure = e.what();
+        }
+    });
+    std::size_t seen = 0;
+    for (int k = 0; k < 3; ++k) {
+        auto held = client.wait_for([](const nlohmann::json& j) { return j.value("state", "") == "paused"; }, &seen);
+        ASSERT_FALSE(held.is_null());
+        EXPECT_EQ(held["t"].get<double>(), 0.0); // not one step taken
+        EXPECT_EQ(held["steps"].get<int>(), 0);
+        EXPECT_EQ(held["signals"]["gain.k"].get<double>(), 3.0);
+        EXPECT_FALSE(held["signals"].contains("gain.no_such_variable"));
+    }
+    client.send(R"({"cmd":"resume"})");
+    auto done = client.wait_for([](const nlohmann::json& j) { return j.value("state", "") == "finished"; }, &seen);
+    ASSERT_FALSE(done.is_null());
+    EXPECT_DOUBLE_EQ(done["t"].get<double>(), 0.5);
+    EXPECT_EQ(done["signals"]["gain.k"].get<double>(), 3.0);
+    runner.join();
+    EXPECT_EQ(failure, "");
+}
+
 TEST(LiveControl, KeepsTheNewestDriveCommandWithTheFieldsItHad)
 {
     live::live_control c;

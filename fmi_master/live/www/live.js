@@ -11,7 +11,8 @@ let centre = [0, 0];     // world point at the canvas centre
 let fps = 0, frameTimes = [];
 let ws = null;
 // What the page has drawn, for tests and the browser console (scripts/live_browser_test.py reads it).
-window.live = { frames: 0, fps: 0, lanes: 0, vehicles: 0, ego: false, state: 'connecting' };  // + drive below
+window.live = { frames: 0, fps: 0, lanes: 0, vehicles: 0, ego: false, state: 'connecting', lights: 0, signalsLit: 0,
+                vecus: {} };  // + drive below
 
 const typeColours = { car: '#4f9de8', passenger: '#4f9de8', truck: '#c98a3c', trailer: '#c98a3c', bus: '#e5c13a',
                       coach: '#e5c13a', motorcycle: '#b36ae0', bicycle: '#59c96b', delivery: '#e0704f' };
@@ -54,6 +55,29 @@ function drawBox(x, y, yaw, len, w, fill, stroke) {
   ctx.fillStyle = fill; ctx.fillRect(-len * scale, -w / 2 * scale, len * scale, w * scale);
   if (stroke) { ctx.strokeStyle = stroke; ctx.lineWidth = 2; ctx.strokeRect(-len * scale, -w / 2 * scale, len * scale, w * scale); }
   ctx.restore();
+}
+
+// Every traffic light's state (frame.tls: "id,state;…", one state character per link index) as a bar across each
+// signalled lane's stop line (net.signals).
+const lightColours = { r: '#ff4136', y: '#ffdc00', Y: '#ffdc00', g: '#2ecc40', G: '#2ecc40', s: '#2ecc40', u: '#ff851b',
+                       o: '#ffdc00', O: '#0074d9' };
+function drawLights() {
+  const text = frame && frame.tls;
+  if (!text || !net || !net.signals) return;
+  const states = {};
+  for (const rec of text.split(';')) { const c = rec.indexOf(','); if (c > 0) states[rec.slice(0, c)] = rec.slice(c + 1); }
+  let lit = 0;
+  ctx.lineCap = 'butt'; ctx.lineWidth = Math.max(2, 0.8 * scale);
+  for (const g of net.signals) {
+    const st = states[g.tl]; if (!st || g.i >= st.length) continue;
+    const colour = lightColours[st[g.i]]; if (!colour) continue;
+    ++lit;
+    const h = 0.45 * g.len, nx = -Math.sin(g.a), ny = Math.cos(g.a);
+    const a = toScreen(g.x - h * nx, g.y - h * ny), b = toScreen(g.x + h * nx, g.y + h * ny);
+    ctx.strokeStyle = colour; ctx.beginPath(); ctx.moveTo(a[0], a[1]); ctx.lineTo(b[0], b[1]); ctx.stroke();
+  }
+  window.live.lights = Object.keys(states).length;
+  window.live.signalsLit = lit;
 }
 
 function drawVehicles() {
@@ -106,7 +130,7 @@ function draw() {
   ctx.clearRect(0, 0, canvas.width, canvas.height);
   if (frame && $('follow').checked) { const x = sig('x', ['vehicle']), y = sig('y', ['vehicle']); if (x !== undefined) centre = [x, y]; }
   drawNet();
-  if (frame) { drawVehicles(); drawEgo(); }
+  if (frame) { drawLights(); drawVehicles(); drawEgo(); }
   requestAnimationFrame(draw);
 }
 
@@ -137,9 +161,17 @@ function updatePanel() {
   $('state').textContent = frame.state + (frame.error ? ': ' + frame.error : '');
   $('clock').textContent = 't = ' + fmt(frame.t, 2) + ' s';
   let html = rows.map(([k, f]) => `<tr><td>${k}</td><td class="v">${f()}</td></tr>`).join('');
-  // Per-vECU load, whatever the vp FMU calls it (…mips…, …idle…).
-  for (const k of Object.keys(frame.signals).sort())
-    if (/mips|idle/i.test(k)) html += `<tr><td>${k}</td><td class="v">${fmt(frame.signals[k], 1)}</td></tr>`;
+  // Per-vECU load: vp.fmu's ecuN_mips / ecuN_idle locals (-1: no such vECU or not measured yet), or any other
+  // …mips… / …idle… signal.
+  const vecus = {};
+  for (const k of Object.keys(frame.signals).sort()) {
+    const m = /^(.*)_(mips|idle)$/i.exec(k), v = frame.signals[k];
+    if (m && v >= 0) (vecus[m[1]] = vecus[m[1]] || {})[m[2].toLowerCase()] = v;
+    else if (!m && /mips|idle/i.test(k)) html += `<tr><td>${k}</td><td class="v">${fmt(v, 1)}</td></tr>`;
+  }
+  for (const [name, l] of Object.entries(vecus))
+    html += `<tr><td>${name}</td><td class="v">${fmt(l.mips, 1)} MIPS · idle ${l.idle === undefined ? '–' : fmt(100 * l.idle, 0) + ' %'}</td></tr>`;
+  window.live.vecus = vecus;
   $('signals').innerHTML = html;
   $('all').textContent = Object.keys(frame.signals).sort().map((k) => k.padEnd(34) + ' ' + fmt(frame.signals[k], 3)).join('\n');
   $('pause').textContent = frame.state === 'paused' ? 'Resume' : 'Pause';
@@ -155,7 +187,7 @@ function connect() {
     const now = performance.now(); frameTimes.push(now);
     while (frameTimes.length && now - frameTimes[0] > 1000) frameTimes.shift();
     fps = frameTimes.length;
-    Object.assign(window.live, { frames: window.live.frames + 1, fps, state: frame.state, t: frame.t });
+    Object.assign(window.live, { frames: window.live.frames + 1, fps, state: frame.state, t: frame.t, rtf: frame.rtf });
     $('drive_box').hidden = !frame.driving;
     updatePanel();
   };

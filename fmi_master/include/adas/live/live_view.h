@@ -52,6 +52,10 @@ struct live_view_options {
     std::chrono::milliseconds frame_interval{40}; ///< wall time between frames (25 frames/s)
     std::string vehicles_variable = "traffic.vehicle_states"; ///< String output with the background vehicles
     std::string drive_component; ///< the driver component whose ext_* inputs the page's drive commands set; empty: none
+    /// Unrecorded variables (locals such as vp.fmu's `ecu1_mips`) sampled into "signals" too; unknown names skipped.
+    std::vector<std::string> local_signals;
+    /// String variable with every traffic light's state (traffic.fmu's `tls_states`), sent as "tls"; empty: none.
+    std::string tls_variable = "traffic.tls_states";
 };
 
 /// Publishes a frame after the first step that ends at or after the next point of a wall-clock grid of one frame
@@ -60,12 +64,14 @@ struct live_view_options {
 ///
 /// A frame: {"type":"frame", "frame":N, "state":"running"|"paused"|"finished"|"failed", "t":sim_s, "stop":s,
 /// "wall":s, "rtf":simulated/wall seconds over the last second of wall time, "speed":S (0: unpaced), "steps":N,
-/// "signals":{"component.variable": number, ...} (every recorded Real/Integer/Boolean probe),
-/// "vehicles":"<vehicles_variable's text>" (when the system has it), "driving":true (with a drive component),
+/// "signals":{"component.variable": number, ...} (every recorded Real/Integer/Boolean probe and the local_signals),
+/// "vehicles":"<vehicles_variable's text>", "tls":"<tls_variable's text>" (when the system has them),
+/// "driving":true (with a drive component),
 /// "error":"..." (state failed)}.
 class live_view : public master::observer {
 public:
-    /// Adds the probe of `options.vehicles_variable` when the execution has it, and the drive component's ext_throttle,
+    /// Adds the probes of `options.vehicles_variable`, `tls_variable` and `local_signals` the execution has, and the
+    /// drive component's ext_throttle,
     /// ext_brake, ext_steer, ext_lka_mode, ext_lane_select and ext_gear_cmd as external inputs (before
     /// initialisation; throws adas::error when the drive component has none of them).
     live_view(master::execution& ex, live_server& server, live_control& control, master::realtime_pacer& pacer,
@@ -78,6 +84,7 @@ public:
 
 private:
     void publish(const master::execution& ex, const char* state, const std::string& error = {});
+    void hold_while_paused(const master::execution& ex);
     bool frame_due() const;
     void apply_controls(const master::execution& ex);
 
@@ -86,7 +93,8 @@ private:
     master::realtime_pacer& pacer_;
     const std::atomic<bool>* cancel_;
     live_view_options options_;
-    std::optional<master::probe> vehicles_;
+    std::optional<master::probe> vehicles_, tls_;
+    std::vector<master::probe> locals_;
     master::execution& ex_;
     /// The drive inputs, in the order of drive_command's fields (absent ones empty).
     std::vector<std::optional<master::external_input>> drive_inputs_;

@@ -8,8 +8,11 @@
 namespace adas::live {
 
 /// Reads a SUMO network and returns {"file", "bounds": [xmin, ymin, xmax, ymax], "lanes": [{"id", "edge", "w",
-/// "s": [x0, y0, x1, y1, ...]}], "junctions": [{"id", "tls", "s": [...]}]} in the net's coordinates (those of
-/// vehicle.x/y). Internal lanes (inside junctions) are left out; junction outlines cover them.
+/// "s": [x0, y0, x1, y1, ...]}], "junctions": [{"id", "tls", "s": [...]}], "signals": [{"tl", "i", "dir", "x", "y",
+/// "a", "len"}]} in the net's coordinates (those of vehicle.x/y). Internal lanes (inside junctions) are left out;
+/// junction outlines cover them. A signal is link `i` of traffic light `tl` (the index into its state string in
+/// traffic.fmu's `tls_states`), drawn as a bar of length `len` across its incoming lane's end at (x, y), the lane
+/// heading `a` [rad]; the links of one lane sit side by side.
 /// Throws adas::error when the file is not a readable SUMO network.
 std::string road_map_json(const std::filesystem::path& net_xml);
 
