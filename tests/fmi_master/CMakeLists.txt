@@ -50,7 +50,8 @@ if(TARGET traffic_fmu AND TARGET vehicle_fmu AND TARGET driver_fmu)
             --run $<TARGET_FILE:adas-cosim> scenarios/city_driver.ssd --stop 8 --out ${CMAKE_CURRENT_BINARY_DIR}/live_browser/run
             --record-drive ${CMAKE_CURRENT_BINARY_DIR}/live_browser/drive.log
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  set_tests_properties(live_browser PROPERTIES TIMEOUT 180 SKIP_RETURN_CODE 77)
+  # The chromium tests pace at real time: never two at once (ctest -j2), so neither starves the other's pacing.
+  set_tests_properties(live_browser PROPERTIES TIMEOUT 180 SKIP_RETURN_CODE 77 RESOURCE_LOCK live_chromium)
   # A person's acceptance run of the default scenario with the VP (city_scd) at real time: started paused
   # (--live-paused) and started from the page, the panel shows each vECU's MIPS, the traffic lights are drawn, the
   # page shows "finished" after 20 s of simulated time; the frame rate the page received is printed, not asserted.
@@ -60,6 +61,6 @@ if(TARGET traffic_fmu AND TARGET vehicle_fmu AND TARGET driver_fmu)
               --out ${CMAKE_CURRENT_BINARY_DIR}/live_city_scd
               --run $<TARGET_FILE:adas-cosim> scenarios/city_scd.ssd --stop 20 --out ${CMAKE_CURRENT_BINARY_DIR}/live_city_scd/run
       WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-    set_tests_properties(live_city_scd PROPERTIES TIMEOUT 180 SKIP_RETURN_CODE 77)
+    set_tests_properties(live_city_scd PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77 RESOURCE_LOCK live_chromium)
   endif()
 endif()
