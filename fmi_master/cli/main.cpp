@@ -36,6 +36,7 @@ struct run_args {
     std::string step;
     std::string out;
     std::vector<std::string> params;
+    std::vector<std::string> step_multiples; ///< --step-multiple component=N
     std::vector<std::string> record;
     unsigned threads = 0;
     std::string algorithm = "jacobi";
@@ -49,9 +50,34 @@ struct run_args {
     adas::cli::live_args live; ///< --live: the browser view (docs/live.md)
 };
 
+/// Applies one `--step-multiple component=N`: the component then steps every N base steps (its stepMultiple).
+void apply_step_multiple(adas::ssp::system_structure& system, const std::string& arg)
+{
+    const auto eq = arg.find('=');
+    const std::string name = arg.substr(0, eq);
+    int n = 0;
+    try {
+        std::size_t used = 0;
+        if (eq != std::string::npos) n = std::stoi(arg.substr(eq + 1), &used);
+        if (eq == std::string::npos || used != arg.size() - eq - 1) n = 0;
+    } catch (const std::exception&) {
+        n = 0;
+    }
+    if (n < 1) throw adas::error("--step-multiple '" + arg + "': write component=N with N >= 1, e.g. traffic=50");
+    for (auto& c : system.components)
+        if (c.name == name) {
+            c.step_multiple = n;
+            return;
+        }
+    std::string names;
+    for (const auto& c : system.components) names += (names.empty() ? "" : ", ") + c.name;
+    throw adas::error("--step-multiple '" + arg + "': the system has no component '" + name + "' (it has: " + names + ")");
+}
+
 int run_command(run_args& a)
 {
-    const auto system = adas::ssp::load_system_structure(a.system);
+    auto system = adas::ssp::load_system_structure(a.system);
+    for (const auto& sm : a.step_multiples) apply_step_multiple(system, sm);
     adas::master::execution_options opt;
     opt.algorithm = a.algorithm;
     opt.threads = a.threads;
@@ -156,6 +182,9 @@ int main(int argc, char** argv)
     run->add_option("--step", ra.step, "Base step, e.g. 2ms or 0.002 (default: the .ssd's annotation)");
     run->add_option("--out", ra.out, "Output directory (default: results/<system name>)");
     run->add_option("--param", ra.params, "Start value component.variable=value (repeatable)");
+    run->add_option("--step-multiple", ra.step_multiples,
+                    "component=N: the component steps every N base steps (overrides the .ssd's stepMultiple; "
+                    "repeatable), e.g. traffic=50 with --param traffic.step_length=0.1");
     run->add_option("--record", ra.record, "Record variables matching a glob on component.variable (repeatable; default: all outputs)");
     run->add_option("--threads", ra.threads, "Worker threads for Jacobi (0 = one per core)");
     run->add_option("--algorithm", ra.algorithm, "Master algorithm")->check(CLI::IsMember({"jacobi", "gauss-seidel"}));

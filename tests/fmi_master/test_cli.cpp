@@ -139,6 +139,25 @@ TEST(Cli, BadInputsGiveClearErrors)
     }
 }
 
+TEST(Cli, StepMultipleOverridesTheSsdAndNamesBadComponents)
+{
+    temp_dir d;
+    const std::string ssd = std::string(ADAS_TEST_SOURCE_DIR) + "/scenarios/examples/chain.ssd";
+    auto r = run_command(cosim() + " run " + ssd + " --step-multiple gain=5 --out " + d.path().string() + " -q");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    auto s = read_json(d / "summary.json");
+    EXPECT_EQ(s["fmus"]["gain"]["step_multiple"], 5);
+    EXPECT_EQ(s["fmus"]["gain"]["steps"], 20); // 100 base steps of 0.01 s, gain every 5th
+    EXPECT_EQ(s["steps"], 100);
+    auto bad = run_command(cosim() + " run " + ssd + " --step-multiple nosuch=5 --out " + (d / "o").string() + " -q");
+    EXPECT_EQ(bad.exit_code, 1);
+    EXPECT_NE(bad.output.find("no component 'nosuch'"), std::string::npos) << bad.output;
+    EXPECT_NE(bad.output.find("gain"), std::string::npos) << bad.output; // the names it has
+    auto zero = run_command(cosim() + " run " + ssd + " --step-multiple gain=0 --out " + (d / "o").string() + " -q");
+    EXPECT_EQ(zero.exit_code, 1);
+    EXPECT_NE(zero.output.find("N >= 1"), std::string::npos) << zero.output;
+}
+
 TEST(Cli, InspectPrintsTheVariables)
 {
     auto r = run_command(cosim() + " inspect " + fmu("counter"));
