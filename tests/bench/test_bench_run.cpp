@@ -187,9 +187,14 @@ TEST(BenchRun, QuickFillsEveryRow)
     const auto& tr = s["d_traffic"]["bench_traffic"];
     ASSERT_EQ(tr.size(), 2u);
     EXPECT_GT(tr[1]["vehicles_mean"].get<double>(), 2 * tr[0]["vehicles_mean"].get<double>());
-    ASSERT_EQ(s["d_traffic"]["cosim"].size(), 1u);
-    EXPECT_GT(s["d_traffic"]["cosim"][0]["vehicles_mean"].get<double>(), 100);
-    EXPECT_TRUE(s["d_traffic"]["cosim"][0]["met"].is_boolean());
+    // Two settings of the 200-vehicle run: the scenario's own, and SUMO at 100 ms with a single-thread VP.
+    const auto& cs = s["d_traffic"]["cosim"];
+    ASSERT_EQ(cs.size(), 2u);
+    for (const auto& row : cs) {
+        EXPECT_GT(row["vehicles_mean"].get<double>(), 100) << row["setting"];
+        EXPECT_TRUE(row["met"].is_boolean()) << row["setting"];
+    }
+    EXPECT_NE(cs[0]["setting"], cs[1]["setting"]);
 
     // e: every quantum compared on all 501 samples of the 1 s runs.
     ASSERT_EQ(s["e_accuracy"]["rows"].size(), 2u);
