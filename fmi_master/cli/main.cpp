@@ -91,6 +91,9 @@ int run_command(run_args& a)
 
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
+    // A file size limit (ulimit -f) reached while recording must be a write error (EFBIG), reported and cleaned
+    // up like a full disk, not SIGXFSZ killing the master with its tools still running (docs/failure.md).
+    std::signal(SIGXFSZ, SIG_IGN);
     adas::master::run_to_end(ex, observers, &g_cancel);
     if (!a.quiet)
         std::cout << "adas-cosim: " << ex.steps() << " steps to t=" << adas::to_seconds(ex.time()) << " s; results in "

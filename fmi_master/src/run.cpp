@@ -18,7 +18,10 @@ void run_to_end(execution& ex, std::span<observer* const> observers, const std::
             ex.step();
             for (auto* o : observers) o->stepped(ex);
         }
-        if (failure.empty()) ex.terminate();
+        if (failure.empty()) {
+            for (auto* o : observers) o->ending(ex);
+            ex.terminate();
+        }
     } catch (const std::exception& e) {
         failure = e.what();
     }

@@ -14,6 +14,9 @@ public:
     virtual void started(const execution&) {}
     /// After each base step, at the new time.
     virtual void stepped(const execution&) {}
+    /// When the run reached its stop time, before the FMUs are terminated: write out what is held. May throw;
+    /// the run then fails with that error.
+    virtual void ending(const execution&) {}
     /// At the end; `error` is empty for a run that reached its stop time. Must not throw.
     virtual void finished(const execution&, const std::string& error) { (void)error; }
 };
