@@ -9,6 +9,12 @@ adas_add_firmware(fault_data SOURCES fault.c LIBRARIES bsp DEFINES FAULT_KIND=1)
 adas_add_firmware(fault_undef SOURCES fault.c LIBRARIES bsp DEFINES FAULT_KIND=2)
 adas_add_firmware(fault_prefetch SOURCES fault.c LIBRARIES bsp DEFINES FAULT_KIND=3)
 adas_add_firmware(fault_rom SOURCES fault.c LIBRARIES bsp DEFINES FAULT_KIND=4)
+# Fault injection (tests/vp/test_vp_faults.cpp): a data abort 20 ms into the run, a hung ECU with interrupts
+# masked (busy loop, WFI), a babbling CAN node.
+adas_add_firmware(fault_late SOURCES fault.c LIBRARIES bsp DEFINES FAULT_KIND=1 FAULT_AFTER_NS=20000000)
+adas_add_firmware(irq_off_spin SOURCES irq_off_loop.c LIBRARIES bsp DEFINES MODE=1)
+adas_add_firmware(irq_off_wfi SOURCES irq_off_loop.c LIBRARIES bsp DEFINES MODE=2)
+adas_add_firmware(can_flood SOURCES can_flood.c LIBRARIES bsp)
 # -Og: variables stay visible to gdb.
 adas_add_firmware(gdb_target SOURCES gdb_target.c LIBRARIES bsp OPTIONS -Og)
 # CAN (tests/vp/test_can.cpp): ping-pong between two vECUs, arbitration between two vECUs.

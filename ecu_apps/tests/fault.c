@@ -1,7 +1,8 @@
 /* A deliberate guest fault (FAULT_KIND 1: data abort on an unmapped address, 2: undefined instruction,
  * 3: prefetch abort from a jump to unmapped memory, 4: a store to 0x00100000, where the ROM test maps a ROM).
  * The global label fault_insn marks the faulting
- * instruction, so a test can compare the reported PC with the ELF symbol. */
+ * instruction, so a test can compare the reported PC with the ELF symbol. With FAULT_AFTER_NS it first runs that
+ * long (simulated), so that a co-simulation has completed steps before the fault. */
 #include <stdio.h>
 
 #include "bsp/bsp.h"
@@ -12,6 +13,10 @@
 
 int main(void)
 {
+#ifdef FAULT_AFTER_NS
+    while (sysctrl_time_ns() < FAULT_AFTER_NS) {
+    }
+#endif
     printf("about to fault (kind %d)\n", FAULT_KIND);
 #if FAULT_KIND == 1
     uint32_t v;

@@ -43,4 +43,8 @@ if(TARGET vp_fmu)
   target_link_libraries(test_vp_fmu PRIVATE pugixml::pugixml)
   target_compile_definitions(test_vp_fmu PRIVATE ADAS_TEST_FMU_DIR="${ADAS_FMU_DIR}")
   add_dependencies(test_vp_fmu vp_fmu clock_fmu gain_fmu adas-cosim adas-vp-tool)
+  # Misbehaving firmware (a fault mid-run, interrupts masked for good, a babbling CAN node): docs/failure.md.
+  adas_vp_test(test_vp_faults test_vp_faults.cpp)
+  target_compile_definitions(test_vp_faults PRIVATE ADAS_TEST_FMU_DIR="${ADAS_FMU_DIR}")
+  add_dependencies(test_vp_faults vp_fmu clock_fmu adas-cosim adas-vp-tool vp-run)
 endif()
