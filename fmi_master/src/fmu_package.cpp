@@ -43,6 +43,24 @@ std::optional<std::string> unsafe_entry(std::string_view name)
     return std::nullopt;
 }
 
+/// Why an entry is not a plain file or directory (a symbolic link, a device, a FIFO, ... recorded by a Unix zip
+/// tool in the external attributes), or nothing. A link in an FMU could point anywhere on the host, so none is
+/// extracted, not even as the text file a naive extractor would write.
+std::optional<std::string> special_entry(zip_t* z, zip_uint64_t index)
+{
+    zip_uint8_t opsys = 0;
+    zip_uint32_t attributes = 0;
+    if (zip_file_get_external_attributes(z, index, 0, &opsys, &attributes) != 0 || opsys != ZIP_OPSYS_UNIX)
+        return std::nullopt;
+    const unsigned type = (attributes >> 16) & S_IFMT;
+    if (type == 0 || type == S_IFREG || type == S_IFDIR) return std::nullopt;
+    if (type == S_IFLNK) return "it is a symbolic link";
+    if (type == S_IFIFO) return "it is a FIFO";
+    if (type == S_IFCHR || type == S_IFBLK) return "it is a device file";
+    if (type == S_IFSOCK) return "it is a socket";
+    return "it is not a regular file or directory";
+}
+
 /// Closes a libzip archive opened read-only (nothing to write back).
 struct zip_closer {
     void operator()(zip_t* z) const { zip_discard(z); }
@@ -147,6 +165,9 @@ void extract_zip(const fs::path& zip, const fs::path& dest)
         if (auto why = unsafe_entry(name))
             throw error(zip_name + ": refusing archive entry '" + name + "': " + *why +
                         " (an FMU's files must stay inside the FMU; nothing was extracted)");
+        if (auto why = special_entry(z.get(), static_cast<zip_uint64_t>(i)))
+            throw error(zip_name + ": refusing archive entry '" + name + "': " + *why +
+                        " (an FMU holds only files and directories; nothing was extracted)");
         names.emplace_back(name);
     }
 

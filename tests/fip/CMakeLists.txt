@@ -34,3 +34,5 @@ adas_adapter_test(test_adapter_package test_adapter_package.cpp)
 adas_adapter_test(test_e2e test_e2e.cpp)
 # Fault injection through adas-cosim: SIGKILL, garbage, disk full (docs/failure.md).
 adas_adapter_test(test_e2e_faults test_e2e_faults.cpp)
+# FIP TCP on loopback unless an address is named (docs/failure.md "Security").
+adas_adapter_test(test_adapter_security test_adapter_security.cpp)

@@ -139,6 +139,32 @@ TEST(Cli, BadInputsGiveClearErrors)
     }
 }
 
+TEST(Cli, FmuPathsAreRelativeToTheScenarioAndAMissingOneNamesTheScenarioLine)
+{
+    // A relative source is found next to the .ssd whatever the working directory (here /), and a missing one is
+    // reported with the .ssd, the line of its component and the path it was looked for at.
+    temp_dir d;
+    std::filesystem::create_directories(d / "fmus");
+    std::filesystem::copy_file(fmu("gain"), d / "fmus" / "gain.fmu");
+    ssd_builder b;
+    b.component("g", "gain");
+    b.comps[0].fmu = "fmus/gain.fmu";
+    b.stop = 0.1;
+    const auto ssd = b.write(d, "relative.ssd");
+    const auto ok = run_command("cd / && " + cosim() + " run " + ssd.string() + " -q --out " + (d / "o1").string());
+    EXPECT_EQ(ok.exit_code, 0) << ok.output;
+
+    b.component("h", "gain");
+    b.comps[1].fmu = "fmus/missing.fmu";
+    const auto bad_ssd = b.write(d, "missing.ssd");
+    const auto bad = run_command("cd / && " + cosim() + " run " + bad_ssd.string() + " -q --out " + (d / "o2").string());
+    EXPECT_EQ(bad.exit_code, 1) << bad.output;
+    // The second component's element is on line 11 of what ssd_builder writes.
+    const std::string expected = bad_ssd.string() + ":11: component 'h': " + (d / "fmus" / "missing.fmu").string() +
+                                 ": no such file or directory";
+    EXPECT_NE(bad.output.find(expected), std::string::npos) << "expected: " << expected << "\n" << bad.output;
+}
+
 TEST(Cli, InspectPrintsTheVariables)
 {
     auto r = run_command(cosim() + " inspect " + fmu("counter"));

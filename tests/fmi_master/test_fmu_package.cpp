@@ -184,6 +184,44 @@ TEST_F(FmuPackage, RefusesEntriesEscapingTheDirectory)
     }
 }
 
+TEST_F(FmuPackage, RefusesSymbolicLinksAndSpecialFiles)
+{
+    // A Unix zip tool stores a link as an entry whose mode says S_IFLNK and whose content is the target; a naive
+    // extractor recreates the link (so that a later entry or the FMU itself writes through it onto the host).
+    struct bad {
+        zip_uint32_t mode;
+        const char* content;
+        const char* reason;
+    };
+    const fs::path target = dir_ / "outside.txt";
+    write_file(target, "host file");
+    const bad cases[] = {
+        {0120777, "/etc/passwd", "symbolic link"},
+        {0120777, "../../outside.txt", "symbolic link"},
+        {0010644, "", "FIFO"},
+        {0020644, "", "device file"},
+    };
+    for (const bad& c : cases) {
+        SCOPED_TRACE(c.reason + std::string(" ") + c.content);
+        const fs::path fmu = dir_ / "links.fmu";
+        write_zip(fmu, {{"modelDescription.xml", valid_md}, {"resources/link", c.content, c.mode}});
+        expect_open_error(fmu, {fmu.string(), "refusing archive entry 'resources/link'", c.reason,
+                                "nothing was extracted"});
+        const fs::path dest = dir_ / "dest";
+        fs::create_directory(dest);
+        EXPECT_THROW(extract_zip(fmu, dest), adas::error);
+        EXPECT_TRUE(fs::is_empty(dest));
+        fs::remove_all(dest);
+    }
+    EXPECT_EQ(read_file(target), "host file");
+    // Regular files and directories with Unix modes are fine (libzip's own default attributes are too).
+    const fs::path ok = dir_ / "ok.fmu";
+    write_zip(ok, {{"modelDescription.xml", valid_md, 0100644}, {"resources/", "", 040755}, {"resources/a", "x", 0100600}});
+    auto pkg = fmu_package::open(ok);
+    EXPECT_EQ(read_file(pkg->root() / "resources" / "a"), "x");
+    EXPECT_FALSE(fs::is_symlink(pkg->root() / "resources" / "a"));
+}
+
 TEST_F(FmuPackage, RequiresModelDescriptionInTheArchive)
 {
     const fs::path fmu = dir_ / "empty.fmu";
