@@ -3,6 +3,7 @@
 
 #include <atomic>
 #include <csignal>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -52,6 +53,9 @@ struct run_args {
 int run_command(run_args& a)
 {
     const auto system = adas::ssp::load_system_structure(a.system);
+    // For the tools (inherited through the FIP adapter): a relative file parameter that is not found from the
+    // working directory is looked for next to the scenario (vp.platform, vp.dbc; docs/failure.md "Security").
+    ::setenv("ADAS_SCENARIO", fs::absolute(a.system).lexically_normal().c_str(), 1);
     adas::master::execution_options opt;
     opt.algorithm = a.algorithm;
     opt.threads = a.threads;

@@ -207,6 +207,28 @@ TEST(VpFmu, MissingPlatformIsAnErrorThatSaysWhatToSet)
     EXPECT_NE(r2.output.find("platform 'nope.json' not found"), std::string::npos) << r2.output;
 }
 
+TEST(VpFmu, ARelativePlatformIsFoundNextToTheScenario)
+{
+    // Run from /: the platform (here a firmware .elf) is neither in the working directory nor in the FMU's
+    // resources, but next to the .ssd; a missing one names the scenario it was looked for next to.
+    adas::test_support::temp_dir d;
+    std::filesystem::create_directories(d / "scen");
+    std::filesystem::copy_file(adas::vp::test::firmware("wfi_idle"), d / "scen" / "idle.elf");
+    adas::test::ssd_builder b;
+    b.stop = 0.01;
+    b.base_step = "0.002";
+    b.component("vp", "vp");
+    const auto ssd = b.write(d, "scen/relative.ssd");
+    const std::string run = "cd / && " + adas::test::cosim() + " run " + ssd.string() + " -q --out " + (d / "out").string();
+    const auto ok = run_command(run + " --param vp.platform=idle.elf");
+    EXPECT_EQ(ok.exit_code, 0) << ok.output;
+    const auto bad = run_command(run + " --param vp.platform=missing.elf");
+    EXPECT_EQ(bad.exit_code, 1) << bad.output;
+    EXPECT_NE(bad.output.find("platform 'missing.elf' not found"), std::string::npos) << bad.output;
+    EXPECT_NE(bad.output.find((d / "scen" / "missing.elf").string() + " next to the scenario " + ssd.string()),
+              std::string::npos) << bad.output;
+}
+
 namespace {
 
 /// Runs clock → vp.lane_d_left with the echo firmware (LKA on ecu0, ATC on ecu1) for `stop` seconds; returns

@@ -6,6 +6,7 @@
 //   adas-vp-tool --dbc adas.dbc --fip ENDPOINT       what vp.fmu runs
 //   adas-vp-tool --variables adas.dbc [-o vp.json]   the FMU's variable list (fip-package input), built from the DBC
 #include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -128,7 +129,8 @@ json variable_list(const vp::dbc::database& db)
             {"variables", vars}};
 }
 
-/// `name` as given when it exists (absolute, or relative to the working directory), else inside `resources`.
+/// `name` as given when it exists (absolute, or relative to the working directory), else inside `resources`, else
+/// next to the scenario that adas-cosim runs ($ADAS_SCENARIO, the .ssd).
 fs::path resolve_input(const std::string& name, const fs::path& resources, const char* what)
 {
     const fs::path p(name);
@@ -138,6 +140,12 @@ fs::path resolve_input(const std::string& name, const fs::path& resources, const
     if (p.is_relative() && !resources.empty()) {
         if (fs::is_regular_file(resources / p, ec)) return resources / p;
         tried += ", " + (resources / p).string();
+    }
+    const char* scenario = std::getenv("ADAS_SCENARIO");
+    if (p.is_relative() && scenario && *scenario) {
+        const fs::path next = fs::path(scenario).parent_path() / p;
+        if (fs::is_regular_file(next, ec)) return next;
+        tried += ", " + next.string() + " next to the scenario " + scenario;
     }
     throw error(std::string(what) + " '" + name + "' not found (tried " + tried + ")");
 }
