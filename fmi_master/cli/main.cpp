@@ -3,6 +3,7 @@
 
 #include <atomic>
 #include <csignal>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -78,6 +79,9 @@ int run_command(run_args& a)
 {
     auto system = adas::ssp::load_system_structure(a.system);
     for (const auto& sm : a.step_multiples) apply_step_multiple(system, sm);
+    // For the tools (inherited through the FIP adapter): a relative file parameter that is not found from the
+    // working directory is looked for next to the scenario (vp.platform, vp.dbc; docs/failure.md "Security").
+    ::setenv("ADAS_SCENARIO", fs::absolute(a.system).lexically_normal().c_str(), 1);
     adas::master::execution_options opt;
     opt.algorithm = a.algorithm;
     opt.threads = a.threads;
@@ -117,6 +121,9 @@ int run_command(run_args& a)
 
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
+    // A file size limit (ulimit -f) reached while recording must be a write error (EFBIG), reported and cleaned
+    // up like a full disk, not SIGXFSZ killing the master with its tools still running (docs/failure.md).
+    std::signal(SIGXFSZ, SIG_IGN);
     adas::master::run_to_end(ex, observers, &g_cancel);
     if (live) live->linger(&g_cancel);
     if (!a.quiet)
