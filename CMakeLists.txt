@@ -37,6 +37,7 @@ set_target_properties(civetweb::civetweb PROPERTIES IMPORTED_LOCATION ${CIVETWEB
   INTERFACE_INCLUDE_DIRECTORIES ${CIVETWEB_INCLUDE_DIR})
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(adas_sanitize) # ADAS_SANITIZE=address;undefined|thread, before any target
 include(adas_fmu)
 include(fip_fmu)
 

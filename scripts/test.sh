@@ -3,7 +3,8 @@
 set -euo pipefail
 if [ "${1:-}" = "--help" ] || [ "${1:-}" = "-h" ]; then
   echo "usage: scripts/test.sh"
-  echo "Setup, build, and run the whole test suite with CTest (JOBS sets the parallelism)."
+  echo "Setup, build, and run the whole test suite with CTest (JOBS sets the parallelism), then the ASan + UBSan"
+  echo "subset in build-asan/ (scripts/sanitize.sh asan --ci; SANITIZE=0 skips it)."
   exit 0
 fi
 cd "$(dirname "$0")/.."
@@ -11,3 +12,8 @@ bash scripts/setup.sh
 bash scripts/build.sh
 cd build
 ctest --output-on-failure -j "${JOBS:-$(nproc)}" --timeout 600
+# ASan + UBSan on the host-side subset (docs/sanitizers.md, "What CI runs").
+if [ "${SANITIZE:-1}" != 0 ]; then
+  cd ..
+  bash scripts/sanitize.sh asan --ci
+fi

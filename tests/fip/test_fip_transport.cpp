@@ -332,6 +332,11 @@ TEST(FipConnectionPair, InProcess)
 // the test log (DESIGN §8: blocking wake-ups on the other core cost tens of µs, spinning hand-offs far less).
 TEST(FipRoundTrip, MeasureUnixSocketWithAndWithoutSpinning)
 {
+#if defined(ADAS_SANITIZE_ADDRESS) || defined(ADAS_SANITIZE_THREAD)
+    // A measurement with pinned, spinning processes: a sanitizer's slowdown on a loaded host can stall a frame past
+    // the 2 s receive time-out. The code paths are checked by the FipTransport tests (docs/sanitizers.md).
+    GTEST_SKIP() << "a timing measurement; not run in sanitizer builds";
+#endif
     struct config {
         const char* name;
         microseconds adapter_spin, tool_spin;
