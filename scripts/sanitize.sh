@@ -82,6 +82,8 @@ cd "$build_dir"
 
 ctest_args=()
 if [ ${#subset[@]} -gt 0 ] || [ -n "${TARGETS:-}" ]; then
+  # fmu_smoke is a plain CTest test (no gtest discovery): left out when its program was not built.
+  [ -x bin/fmu_smoke ] || subset_exclude="$subset_exclude|^fmu_smoke\$"
   ctest_args=(-E "$subset_exclude")
 fi
 ctest --output-on-failure -j "$jobs" --timeout 600 "${ctest_args[@]}" "$@"
