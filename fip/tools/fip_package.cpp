@@ -284,7 +284,7 @@ package_spec load_list(const fs::path& file, const std::optional<std::string>& n
     json doc;
     try {
         doc = json::parse(in);
-    } catch (const json::parse_error& e) {
+    } catch (const json::exception& e) { // parse_error, or out_of_range for a number beyond double's range
         throw package_error(file.string() + ": not valid JSON: " + e.what());
     }
     const std::string src = file.string();

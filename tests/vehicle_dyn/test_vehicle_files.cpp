@@ -99,6 +99,19 @@ TEST(VehicleFiles, SyntaxErrorsGiveFileAndLine)
     }
 }
 
+// Found by fuzz_vehicle_json (docs/fuzzing.md): a number beyond double's range made nlohmann::json throw its
+// out_of_range, which escaped the parser instead of an adas::error.
+TEST(VehicleFiles, ANumberTooLargeForADoubleIsAnErrorWithItsLine)
+{
+    try {
+        parse_vehicle_spec("{\n  \"name\": \"x\",\n  \"mass_kg\": -2e999\n}\n", "big.json");
+        FAIL();
+    } catch (const adas::error& e) {
+        EXPECT_STREQ(e.what(), "big.json:3: not valid JSON: [json.exception.out_of_range.406] number overflow parsing "
+                               "'-2e999' (numbers must fit a double)");
+    }
+}
+
 TEST(VehicleFiles, BadFieldsAreNamed)
 {
     auto expect = [](const json& doc, const std::string& field, const std::string& what) {

@@ -130,6 +130,15 @@ TEST(PlatformConfig, SizesAndFiles)
     EXPECT_EQ(single.vecus[0].firmware, "x.elf");
 }
 
+// Found by fuzz_platform_json (docs/fuzzing.md): a number beyond double's range made nlohmann::json throw its
+// out_of_range, which escaped the parser instead of an adas::error.
+TEST(PlatformConfig, ANumberTooLargeForADoubleIsAnErrorWithItsLine)
+{
+    EXPECT_EQ(error_of("{\n  \"vecus\": [\n    1e400\n  ]\n}"),
+              "/cfg/platform.json:3: not valid JSON: [json.exception.out_of_range.406] number overflow parsing '1e400' "
+              "(numbers must fit a double)");
+}
+
 TEST(PlatformConfig, CanBuses)
 {
     // Default: one bus can0 at 500 kbit/s without a trace; vECUs on the first bus.

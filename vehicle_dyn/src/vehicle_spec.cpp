@@ -291,6 +291,15 @@ vehicle_spec parse_vehicle_spec(const std::string& text, const std::filesystem::
         // nlohmann's text starts with "[json.exception.parse_error.101] parse error at line 3, column 5: "
         if (auto p = what.find(": "); p != std::string::npos && what.rfind("[json.exception", 0) == 0) what = what.substr(p + 2);
         throw adas::error(at_location(origin.string(), line, "not valid JSON: " + what + " (fix the syntax)"));
+    } catch (const json::out_of_range& e) {
+        // A number beyond double's range ("number overflow parsing '1e400'"); nlohmann gives no position, so the
+        // line is that of the first occurrence of the number's text.
+        const std::string what = e.what();
+        const auto open = what.find('\''), close = what.rfind('\'');
+        const auto at = open < close ? text.find(what.substr(open + 1, close - open - 1)) : std::string::npos;
+        const line_index lines(text);
+        throw adas::error(at_location(origin.string(), at == std::string::npos ? 0 : lines.line_of(static_cast<std::ptrdiff_t>(at)),
+                                      "not valid JSON: " + what + " (numbers must fit a double)"));
     }
     return read_spec(doc, origin);
 }

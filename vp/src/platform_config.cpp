@@ -293,6 +293,15 @@ platform_config parse_platform_config(const std::string& text, const std::filesy
         const line_index lines(text);
         throw error(at_location(source.string(), lines.line_of(static_cast<std::ptrdiff_t>(e.byte) - 1),
                                 std::string("not valid JSON: ") + e.what()));
+    } catch (const json::out_of_range& e) {
+        // A number beyond double's range ("number overflow parsing '1e400'"); nlohmann gives no position, so the
+        // line is that of the first occurrence of the number's text.
+        const std::string what = e.what();
+        const auto open = what.find('\''), close = what.rfind('\'');
+        const auto at = open < close ? text.find(what.substr(open + 1, close - open - 1)) : std::string::npos;
+        const line_index lines(text);
+        throw error(at_location(source.string(), at == std::string::npos ? 0 : lines.line_of(static_cast<std::ptrdiff_t>(at)),
+                                "not valid JSON: " + what + " (numbers must fit a double)"));
     }
     const reader r(text, source);
     if (!j.is_object()) r.fail("", "expected a JSON object with \"vecus\"");
