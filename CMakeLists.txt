@@ -40,6 +40,13 @@ list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(adas_fmu)
 include(fip_fmu)
 
+# ADAS_FUZZ: a clang tree of only the libFuzzer targets of fuzz/ (docs/fuzzing.md; scripts/fuzz.sh configures it).
+option(ADAS_FUZZ "Build only the libFuzzer targets of fuzz/ (needs clang)" OFF)
+if(ADAS_FUZZ)
+  add_subdirectory(fuzz)
+  return()
+endif()
+
 if(ADAS_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

@@ -24,6 +24,8 @@ packages=(
   parallel
   # the live view's end-to-end test drives the page in headless chromium (live_browser; skipped without it)
   chromium
+  # libFuzzer targets of fuzz/ (scripts/fuzz.sh, the fuzz_<target> CTests; skipped without them)
+  clang libclang-rt-14-dev
 )
 
 missing=()
