@@ -86,8 +86,9 @@ std::chrono::milliseconds seconds_field(const json& obj, const char* key, const 
                                         std::chrono::milliseconds fallback)
 {
     if (!obj.contains(key)) return fallback;
-    if (!obj[key].is_number() || !(obj[key].get<double>() > 0))
-        throw error(where + ": timeouts." + key + " must be a positive number of seconds");
+    // At most a year, so that the milliseconds fit their integer.
+    if (!obj[key].is_number() || !(obj[key].get<double>() > 0) || !(obj[key].get<double>() <= 365.0 * 86400.0))
+        throw error(where + ": timeouts." + key + " must be a positive number of seconds, at most a year (31536000)");
     return std::chrono::milliseconds(static_cast<std::int64_t>(std::ceil(obj[key].get<double>() * 1000.0)));
 }
 
@@ -160,72 +161,79 @@ tool_config load_tool_config(const fs::path& resources)
     } catch (const json::exception& e) {
         throw error(src + ": not valid JSON: " + e.what());
     }
-    if (!doc.is_object()) throw error(src + ": expected a JSON object");
-    if (doc.value("fip_json_version", 0) != 1)
-        throw error(src + ": fip_json_version is not 1 (this adapter reads version 1; regenerate the FMU)");
-    cfg.model_name = string_field(doc, "model_name", src);
-    cfg.guid = string_field(doc, "guid", src);
-
-    if (!doc.contains("variables") || !doc["variables"].is_array())
-        throw error(src + ": \"variables\" is missing or not an array");
-    for (const json& v : doc["variables"]) {
-        const std::string where = src + ": variable '" + v.value("name", "?") + "'";
-        variable_config var;
-        var.name = string_field(v, "name", where);
-        auto type = parse_type(string_field(v, "type", where));
-        if (!type) throw error(where + ": unknown type '" + v["type"].get<std::string>() + "'");
-        var.type = *type;
-        if (!v.contains("vr") || !v["vr"].is_number_unsigned() || v["vr"].get<std::uint64_t>() > UINT32_MAX)
-            throw error(where + ": \"vr\" is missing or not an unsigned 32-bit integer");
-        var.vr = v["vr"].get<value_reference>();
-        auto c = parse_causality(string_field(v, "causality", where));
-        if (!c) throw error(where + ": unknown causality '" + v["causality"].get<std::string>() + "'");
-        var.causality = *c;
-        const std::string variability = v.value("variability", "");
-        var.tunable = variability == "tunable";
-        var.constant = variability == "constant";
-        if (v.contains("start")) var.start = v["start"];
-        cfg.variables.push_back(std::move(var));
-    }
-
-    const bool has_launch = doc.contains("launch"), has_connect = doc.contains("connect");
-    if (has_launch == has_connect)
-        throw error(src + ": give exactly one of \"launch\" (start the tool) and \"connect\" (a running tool's "
-                          "endpoint)");
-    if (has_connect) {
-        cfg.connect = string_field(doc, "connect", src);
-    } else {
-        const json& l = doc["launch"];
-        const std::string where = src + ": launch";
-        if (!l.is_object()) throw error(where + " must be an object");
-        launch_config launch;
-        if (!l.contains("command") || !l["command"].is_array() || l["command"].empty())
-            throw error(where + ".command must be a non-empty array (the tool's argv)");
-        for (const json& a : l["command"]) {
-            if (!a.is_string()) throw error(where + ".command must hold strings only");
-            launch.command.push_back(a.get<std::string>());
-        }
-        if (l.contains("env")) {
-            if (!l["env"].is_object()) throw error(where + ".env must be an object of strings");
-            for (const auto& [k, v] : l["env"].items()) {
-                if (!v.is_string()) throw error(where + ".env." + k + " must be a string");
-                launch.env[k] = v.get<std::string>();
-            }
-        }
-        launch.working_dir = l.value("working_dir", "");
-        launch.transport = l.value("transport", "unix");
-        cfg.launch = std::move(launch);
-    }
-
     tuning& t = cfg.tune;
-    if (doc.contains("timeouts")) {
-        const json& to = doc["timeouts"];
-        if (!to.is_object()) throw error(src + ": \"timeouts\" must be an object {connect_s, call_s, free_s}");
-        t.startup = seconds_field(to, "connect_s", src, t.startup);
-        t.call = seconds_field(to, "call_s", src, t.call);
-        t.shutdown = seconds_field(to, "free_s", src, t.shutdown);
+    // A field of another JSON type than expected (a name that is a number, a list that is a string...) makes
+    // nlohmann::json throw type_error from get()/value(): it is reported like the checks below.
+    try {
+        if (!doc.is_object()) throw error(src + ": expected a JSON object");
+        if (doc.value("fip_json_version", 0) != 1)
+            throw error(src + ": fip_json_version is not 1 (this adapter reads version 1; regenerate the FMU)");
+        cfg.model_name = string_field(doc, "model_name", src);
+        cfg.guid = string_field(doc, "guid", src);
+
+        if (!doc.contains("variables") || !doc["variables"].is_array())
+            throw error(src + ": \"variables\" is missing or not an array");
+        for (const json& v : doc["variables"]) {
+            const bool named = v.is_object() && v.contains("name") && v["name"].is_string();
+            const std::string where = src + ": variable '" + (named ? v["name"].get<std::string>() : "?") + "'";
+            variable_config var;
+            var.name = string_field(v, "name", where);
+            auto type = parse_type(string_field(v, "type", where));
+            if (!type) throw error(where + ": unknown type '" + v["type"].get<std::string>() + "'");
+            var.type = *type;
+            if (!v.contains("vr") || !v["vr"].is_number_unsigned() || v["vr"].get<std::uint64_t>() > UINT32_MAX)
+                throw error(where + ": \"vr\" is missing or not an unsigned 32-bit integer");
+            var.vr = v["vr"].get<value_reference>();
+            auto c = parse_causality(string_field(v, "causality", where));
+            if (!c) throw error(where + ": unknown causality '" + v["causality"].get<std::string>() + "'");
+            var.causality = *c;
+            const std::string variability = v.value("variability", "");
+            var.tunable = variability == "tunable";
+            var.constant = variability == "constant";
+            if (v.contains("start")) var.start = v["start"];
+            cfg.variables.push_back(std::move(var));
+        }
+
+        const bool has_launch = doc.contains("launch"), has_connect = doc.contains("connect");
+        if (has_launch == has_connect)
+            throw error(src + ": give exactly one of \"launch\" (start the tool) and \"connect\" (a running tool's "
+                              "endpoint)");
+        if (has_connect) {
+            cfg.connect = string_field(doc, "connect", src);
+        } else {
+            const json& l = doc["launch"];
+            const std::string where = src + ": launch";
+            if (!l.is_object()) throw error(where + " must be an object");
+            launch_config launch;
+            if (!l.contains("command") || !l["command"].is_array() || l["command"].empty())
+                throw error(where + ".command must be a non-empty array (the tool's argv)");
+            for (const json& a : l["command"]) {
+                if (!a.is_string()) throw error(where + ".command must hold strings only");
+                launch.command.push_back(a.get<std::string>());
+            }
+            if (l.contains("env")) {
+                if (!l["env"].is_object()) throw error(where + ".env must be an object of strings");
+                for (const auto& [k, v] : l["env"].items()) {
+                    if (!v.is_string()) throw error(where + ".env." + k + " must be a string");
+                    launch.env[k] = v.get<std::string>();
+                }
+            }
+            launch.working_dir = l.value("working_dir", "");
+            launch.transport = l.value("transport", "unix");
+            cfg.launch = std::move(launch);
+        }
+
+        if (doc.contains("timeouts")) {
+            const json& to = doc["timeouts"];
+            if (!to.is_object()) throw error(src + ": \"timeouts\" must be an object {connect_s, call_s, free_s}");
+            t.startup = seconds_field(to, "connect_s", src, t.startup);
+            t.call = seconds_field(to, "call_s", src, t.call);
+            t.shutdown = seconds_field(to, "free_s", src, t.shutdown);
+        }
+        if (doc.contains("async")) t.async = parse_async(doc.value("async", ""), src);
+    } catch (const json::exception& e) {
+        throw error(src + ": a field has the wrong JSON type: " + e.what() + " (regenerate the FMU with fip-package)");
     }
-    if (doc.contains("async")) t.async = parse_async(doc.value("async", ""), src);
 
     // The environment wins over the file: a user can tighten a time-out or pin a tool without repackaging.
     if (auto v = env_seconds("FIP_CONNECT_TIMEOUT")) t.startup = *v;

@@ -198,6 +198,35 @@ TEST(FipJson, EnvironmentOverridesTheTimeouts)
     }
 }
 
+// Found by fuzz_fip_json (docs/fuzzing.md): a field of another JSON type (here a variable's name that is a number)
+// made nlohmann::json's type_error escape the reader instead of an adas::error; a huge time-out overflowed.
+TEST(FipJson, FieldsOfTheWrongJsonTypeAreErrors)
+{
+    test::temp_dir dir;
+    const auto error_of = [&](const std::string& text) {
+        std::ofstream(dir / "fip.json") << text;
+        try {
+            fip::adapter::load_tool_config(dir.path());
+        } catch (const error& e) {
+            return std::string(e.what());
+        }
+        return std::string("no error");
+    };
+    const std::string head = R"({"fip_json_version": 1, "model_name": "m", "guid": "g", "launch": {"command": ["t"]}, )";
+    EXPECT_NE(error_of(head + R"("variables": [{"name": 0, "type": "Real", "vr": 0, "causality": "input"}]})")
+                  .find("fip.json: variable '?': \"name\" is missing or not a string"),
+              std::string::npos);
+    EXPECT_NE(error_of(head + R"("variables": [{"name": "u", "type": "Real", "vr": 0, "causality": "input", )"
+                              R"("variability": 3}]})")
+                  .find("fip.json: a field has the wrong JSON type: [json.exception.type_error.302] type must be "
+                        "string, but is number (regenerate the FMU with fip-package)"),
+              std::string::npos);
+    EXPECT_NE(error_of(R"({"fip_json_version": "1"})").find("a field has the wrong JSON type"), std::string::npos);
+    EXPECT_NE(error_of(head + R"("variables": [], "timeouts": {"call_s": 1e300}})")
+                  .find("timeouts.call_s must be a positive number of seconds, at most a year"),
+              std::string::npos);
+}
+
 TEST(FipJson, SubstitutionsExpandOnlyKnownNames)
 {
     using fip::adapter::expand;
