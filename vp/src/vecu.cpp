@@ -118,6 +118,7 @@ void vecu::load(const elf_image& image)
     state_ = vecu_state::running;
     exit_requested_ = false;
     sleeping_ = false;
+    note_boundary();
 }
 
 void vecu::on_exit(std::uint32_t code)
@@ -134,6 +135,14 @@ void vecu::run_until(sim_time end)
     ctx_.set_quantum_start(quantum_start_);
     run_quantum(end);
     quantum_start_ = end;
+    note_boundary();
+}
+
+void vecu::note_boundary()
+{
+    const bool pending = state_ != vecu_state::running || uart0_.has_output() || ctx_.has_log() || sysctrl_.has_trace();
+    if (boundary_.pending != pending) boundary_.pending = pending;
+    if (boundary_.state != state_) boundary_.state = state_;
 }
 
 void vecu::run_quantum(sim_time end)
@@ -248,6 +257,11 @@ void vecu::write_console(const std::string& text)
 
 void vecu::end_quantum()
 {
+    if (boundary_.pending) flush_outputs();
+}
+
+void vecu::flush_outputs()
+{
     if (state_ != vecu_state::running) can0_.stop_receiving(); // nobody will run its events any more
     const std::string out = uart0_.take_output();
     if (!out.empty()) {
@@ -265,7 +279,7 @@ void vecu::end_quantum()
 
 void vecu::finish()
 {
-    end_quantum();
+    flush_outputs();
     if (gdb_ && gdb_->connected()) gdb_->report_exit(state_ == vecu_state::exited ? exit_code_ : 0); // the run is over
     if (config_.uart.console && !console_partial_.empty()) {
         const std::string line = config_.uart.console_prefix + console_partial_ + "\n";

@@ -39,6 +39,8 @@ public:
 
     /// Trace records since the last call.
     std::vector<trace_record> take_trace();
+    /// True when take_trace() would return something.
+    bool has_trace() const { return !trace_.empty(); }
 
 private:
     quantum_keeper clock_;

@@ -42,6 +42,8 @@ public:
 
     /// The bytes transmitted since the last call.
     std::string take_output();
+    /// True when take_output() would return something.
+    bool has_output() const { return !out_.empty(); }
     /// Queues bytes for the firmware to read (between quanta, or from a test).
     void receive(const std::string& bytes);
 

@@ -89,7 +89,8 @@ public:
     /// The next quantum starts at `start` (needed only when it is not where the last run_until() ended, e.g.
     /// before the first one of a platform whose kernel did not start at 0).
     void begin_quantum(sim_time start) { quantum_start_ = start; }
-    /// Writes what the quantum produced (UART output, log, trace) to its sinks.
+    /// Writes what the quantum produced (UART output, log, trace) to its sinks. Looks only at the vECU's boundary
+    /// line when the quantum produced nothing and the vECU still runs (the usual case).
     void end_quantum();
     /// Flushes everything still buffered (end of the run).
     void finish();
@@ -102,8 +103,8 @@ public:
     // --- state ---
     /// The vECU's name (messages, console prefix).
     const std::string& name() const { return ctx_.name(); }
-    /// Running, exited, faulted or killed.
-    vecu_state state() const { return state_; }
+    /// Running, exited, faulted or killed (as of the last quantum boundary when read from another thread).
+    vecu_state state() const { return boundary_.state; }
     /// The code the firmware exited with (valid when exited).
     std::uint32_t exit_code() const { return exit_code_; }
     /// The fault message, if the vECU faulted.
@@ -138,6 +139,8 @@ private:
     bool interrupt_requested();
     void on_exit(std::uint32_t code);
     void write_console(const std::string& text);
+    void flush_outputs();
+    void note_boundary();
 
     vecu_config config_;
     vecu_context ctx_;
@@ -173,6 +176,14 @@ private:
     std::string console_partial_;
     std::ofstream uart_file_;
     std::ofstream trace_file_;
+    /// What the thread that ends a quantum needs to know of this vECU, on a cache line of its own that the vECU's
+    /// thread rewrites only when it changes: an unchanged line is read from the reader's cache, while the state_
+    /// above shares a line with what changes every quantum (a cross-core transfer per boundary and vECU).
+    struct alignas(64) boundary_status {
+        vecu_state state = vecu_state::running;
+        bool pending = false; ///< output, log or trace to flush, or stopped: end_quantum() has work
+    };
+    boundary_status boundary_;
 };
 
 } // namespace adas::vp

@@ -36,6 +36,8 @@ public:
     void log(std::string_view severity, std::string_view who, std::string_view message, sim_time at);
     /// The buffered log since the last call (empty if nothing was logged).
     std::string take_log();
+    /// True when take_log() would return something.
+    bool has_log() const { return !pending_log_.empty(); }
     /// Everything logged so far (also what take_log() already returned); for tests.
     const std::string& log_history() const { return history_; }
 
