@@ -314,17 +314,7 @@ private:
         std::uint64_t seen = 0;
         for (;;) {
             // Wait for the next quantum: spin first (a blocking wake-up on another core is slow), then block.
-            note_cpu(k);
-            spin_then_block(
-                spin_, [&] { return generation_.load(std::memory_order_acquire) != seen; },
-                [&] { return on_my_core(0); },
-                [&] {
-                    std::unique_lock<std::mutex> lk(m_);
-                    sleepers_.fetch_add(1);
-                    start_cv_.wait(lk, [&] { return generation_.load() != seen; });
-                    sleepers_.fetch_sub(1);
-                });
-            seen = generation_.load(std::memory_order_acquire);
+            wait_generation(k, seen);
             if (stop_.load()) return;
             if (job_chained_) { // a chain cannot end without this worker's arrival: it is still active here
                 run_chain(k, seen);
