@@ -100,6 +100,48 @@ private:
     std::vector<std::string> messages_;
 };
 
+/// Waits (up to 10 s) until the server counts a client: a client counts once its handshake is done, and frames
+/// published before that reach nobody. Returns the count.
+std::size_t connected_clients(const live::live_server& server)
+{
+    for (int i = 0; i < 2000 && server.clients() == 0; ++i) std::this_thread::sleep_for(5ms);
+    return server.clients();
+}
+
+/// run_to_end on a thread of its own, observed by the live view and the pacer; join() gives what it threw ("" if
+/// nothing). A test that ends early (a failed ASSERT) cancels the run and waits for it.
+class background_run {
+public:
+    background_run(master::execution& ex, live::live_view& view, master::realtime_pacer& pacer,
+                   std::atomic<bool>& cancel)
+        : cancel_(cancel), thread_([this, &ex, &view, &pacer, &cancel] {
+              master::observer* obs[] = {&view, &pacer};
+              try {
+                  master::run_to_end(ex, obs, &cancel);
+              } catch (const std::exception& e) {
+                  failure_ = e.what();
+              }
+          })
+    {
+    }
+    ~background_run()
+    {
+        if (!thread_.joinable()) return;
+        cancel_ = true;
+        thread_.join();
+    }
+    std::string join()
+    {
+        thread_.join();
+        return failure_;
+    }
+
+private:
+    std::atomic<bool>& cancel_;
+    std::string failure_; // before thread_: set up before the thread starts
+    std::thread thread_;
+};
+
 live::live_server_options options_for(const temp_dir& d)
 {
     std::ofstream(d.path() / "index.html") << "<html>live test page</html>";
@@ -162,9 +204,7 @@ TEST(LiveServer, StreamsPublishedFramesAndHandsMessagesBack)
         received.push_back(msg);
     });
     ws_client client(server.port());
-    // The client counts once its handshake is done; frames before that reach nobody.
-    for (int i = 0; i < 2000 && server.clients() == 0; ++i) std::this_thread::sleep_for(5ms);
-    ASSERT_EQ(server.clients(), 1u);
+    ASSERT_EQ(connected_clients(server), 1u);
     server.publish(R"({"type":"frame","frame":1})");
     auto f = client.wait_for([](const nlohmann::json& j) { return j.value("frame", 0) == 1; });
     ASSERT_FALSE(f.is_null());
@@ -186,8 +226,7 @@ TEST(LiveServer, APublishBurstNeverBlocksAndTheLastFrameArrives)
     temp_dir d;
     live::live_server server(options_for(d), nullptr);
     ws_client client(server.port());
-    for (int i = 0; i < 2000 && server.clients() == 0; ++i) std::this_thread::sleep_for(5ms);
-    ASSERT_EQ(server.clients(), 1u);
+    ASSERT_EQ(connected_clients(server), 1u);
     const std::string big(100000, 'x');
     for (int i = 1; i <= 500; ++i) server.publish(R"({"frame":)" + std::to_string(i) + R"(,"pad":")" + big + "\"}");
     auto last = client.wait_for([](const nlohmann::json& j) { return j.value("frame", 0) == 500; });
@@ -241,18 +280,9 @@ TEST(LiveView, FramesOfARunFollowTheDocumentAndAPauseHoldsSimulatedTime)
     vo.frame_interval = 20ms;
     live::live_view view(ex, server, control, pacer, &cancel, vo);
     ws_client client(server.port());
-    for (int i = 0; i < 2000 && server.clients() == 0; ++i) std::this_thread::sleep_for(5ms);
-    ASSERT_EQ(server.clients(), 1u);
+    ASSERT_EQ(connected_clients(server), 1u);
 
-    std::string failure;
-    std::thread runner([&] {
-        master::observer* obs[] = {&view, &pacer};
-        try {
-            master::run_to_end(ex, obs, &cancel);
-        } catch (const std::exception& e) {
-            failure = e.what();
-        }
-    });
+    background_run runner(ex, view, pacer, cancel);
     std::size_t seen = 0;
     auto running = client.wait_for([](const nlohmann::json& j) { return j.value("state", "") == "running" && j.value("t", 0.0) > 0.1; }, &seen);
     ASSERT_FALSE(running.is_null());
@@ -286,7 +316,7 @@ TEST(LiveView, FramesOfARunFollowTheDocumentAndAPauseHoldsSimulatedTime)
     ASSERT_FALSE(resumed.is_null());
 
     cancel = true;
-    runner.join();
+    const std::string failure = runner.join();
     EXPECT_NE(failure.find("interrupted"), std::string::npos) << failure;
     auto last = client.wait_for([](const nlohmann::json& j) { return j.value("state", "") == "failed"; }, &seen);
     ASSERT_FALSE(last.is_null());
@@ -314,18 +344,9 @@ TEST(LiveView, StartedPausedItHoldsTimeZeroAndSamplesUnrecordedVariables)
     for (const auto& p : ex.probes()) EXPECT_NE(p.name, "gain.k"); // not a results.csv column
     control.handle(R"({"cmd":"pause"})"); // --live-paused
     ws_client client(server.port());
-    for (int i = 0; i < 2000 && server.clients() == 0; ++i) std::this_thread::sleep_for(5ms);
-    ASSERT_EQ(server.clients(), 1u);
+    ASSERT_EQ(connected_clients(server), 1u);
 
-    std::string failure;
-    std::thread runner([&] {
-        master::observer* obs[] = {&view, &pacer};
-        try {
-            master::run_to_end(ex, obs, &cancel);
-        } catch (const std::exception& e) {
-            failure = e.what();
-        }
-    });
+    background_run runner(ex, view, pacer, cancel);
     std::size_t seen = 0;
     for (int k = 0; k < 3; ++k) {
         auto held = client.wait_for([](const nlohmann::json& j) { return j.value("state", "") == "paused"; }, &seen);
@@ -340,8 +361,7 @@ TEST(LiveView, StartedPausedItHoldsTimeZeroAndSamplesUnrecordedVariables)
     ASSERT_FALSE(done.is_null());
     EXPECT_DOUBLE_EQ(done["t"].get<double>(), 0.5);
     EXPECT_EQ(done["signals"]["gain.k"].get<double>(), 3.0);
-    runner.join();
-    EXPECT_EQ(failure, "");
+    EXPECT_EQ(runner.join(), "");
 }
 
 TEST(LiveControl, KeepsTheNewestDriveCommandWithTheFieldsItHad)
