@@ -190,25 +190,39 @@ TEST(Execution, AllFourTypesTravelAlongConnections)
     }
 }
 
+namespace {
+/// clock.time into an integrator ("integrator" or "async_integrator") that steps every 5 base steps of 10 ms, 0.2 s.
+ssp::system_structure clock_into_slow_integrator(const temp_dir& d, const std::string& type)
+{
+    ssd_builder b;
+    b.component("clock", "clock").component("slow", type, 5);
+    b.connect("clock.time", "slow.u");
+    b.stop = 0.2;
+    return ssp::load_system_structure(b.write(d));
+}
+
+/// What that integrator shows after base step k: it stepped at k = 0, 5, 10, 15 over 5h with u = t_k, and a step's
+/// result shows from the end of that step on.
+double slow_integral_after(int k, double h)
+{
+    const int done = k / 5; // completed slow steps
+    double x = 0;
+    for (int j = 0; j < done; ++j) x += 5 * h * (5 * j * h);
+    return x;
+}
+} // namespace
+
 TEST(Execution, MultiRatePublishesAtTheEndOfTheSlowStep)
 {
     temp_dir d;
-    ssd_builder b;
-    b.component("clock", "clock").component("slow", "integrator", 5);
-    b.connect("clock.time", "slow.u");
-    b.stop = 0.2;
-    auto sys = ssp::load_system_structure(b.write(d));
+    auto sys = clock_into_slow_integrator(d, "integrator");
     master::execution ex(sys, {});
     const auto x = ex.add_probe("slow.x");
     ex.initialize();
     const double h = 0.01;
     for (int k = 1; k <= 20; ++k) {
         ex.step();
-        // slow steps at k = 0, 5, 10, 15 over 5h with u = t_k; its result shows from the end of that step on.
-        const int done = k / 5; // completed slow steps
-        double expect = 0;
-        for (int j = 0; j < done; ++j) expect += 5 * h * (5 * j * h);
-        EXPECT_NEAR(ex.real(x), expect, 1e-12) << "k=" << k;
+        EXPECT_NEAR(ex.real(x), slow_integral_after(k, h), 1e-12) << "k=" << k;
     }
     EXPECT_EQ(ex.model().slaves[1].stats.steps, 4u);
     EXPECT_EQ(ex.model().slaves[0].stats.steps, 20u);
@@ -217,11 +231,7 @@ TEST(Execution, MultiRatePublishesAtTheEndOfTheSlowStep)
 TEST(Execution, ASlowAsynchronousStepRunsOnAcrossBaseStepsAndPublishesAtItsEnd)
 {
     temp_dir d;
-    ssd_builder b;
-    b.component("clock", "clock").component("slow", "async_integrator", 5);
-    b.connect("clock.time", "slow.u");
-    b.stop = 0.2;
-    auto sys = ssp::load_system_structure(b.write(d));
+    auto sys = clock_into_slow_integrator(d, "async_integrator");
     master::execution ex(sys, {});
     const auto x = ex.add_probe("slow.x");
     ex.initialize();
@@ -233,10 +243,7 @@ TEST(Execution, ASlowAsynchronousStepRunsOnAcrossBaseStepsAndPublishesAtItsEnd)
         // started at k-1 = 0, 5, 10, 15; collected in the base step before its result is published (k = 5, 10, ...):
         // in between the master has not waited for it
         EXPECT_EQ(slow.step_pending(), k % 5 != 0) << "k=" << k;
-        const int done = k / 5;
-        double expect = 0;
-        for (int j = 0; j < done; ++j) expect += 5 * h * (5 * j * h);
-        EXPECT_NEAR(ex.real(x), expect, 1e-12) << "k=" << k;
+        EXPECT_NEAR(ex.real(x), slow_integral_after(k, h), 1e-12) << "k=" << k;
     }
     EXPECT_EQ(ex.model().slaves[1].stats.steps, 4u);
 }
