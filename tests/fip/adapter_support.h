@@ -1,6 +1,6 @@
 #pragma once
-// Helpers of the adapter suites: FMU paths, captured FMU logs, environment overrides, and /proc scans for the
-// "no zombie, no orphan" checks.
+// Helpers of the adapter suites: FMU paths, captured FMU logs, environment overrides, and /proc scans and logged
+// tool pids for the "no zombie, no orphan" checks.
 #include <dirent.h>
 #include <signal.h>
 #include <sys/types.h>
@@ -13,6 +13,7 @@
 #include <functional>
 #include <mutex>
 #include <optional>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -133,6 +134,16 @@ inline bool alive(pid_t pid)
 {
     auto s = read_stat(pid);
     return s && s->state != 'Z';
+}
+
+/// The pids the adapter logged ("started tool pid N") with --fmu-log.
+inline std::vector<pid_t> logged_tool_pids(const std::string& output)
+{
+    std::vector<pid_t> pids;
+    const std::regex started("started tool pid ([0-9]+)");
+    for (auto it = std::sregex_iterator(output.begin(), output.end(), started); it != std::sregex_iterator(); ++it)
+        pids.push_back(static_cast<pid_t>(std::stol((*it)[1])));
+    return pids;
 }
 
 /// Polls `condition` every 10 ms until it holds or `timeout` passes.

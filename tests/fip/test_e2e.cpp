@@ -8,7 +8,6 @@
 
 #include <chrono>
 #include <fstream>
-#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -66,16 +65,6 @@ std::string run_cosim(const std::string& env, const fs::path& ssd, const fs::pat
     return env + " " + test::cosim() + " run " + ssd.string() + " --out " + out.string() + " -q " + args;
 }
 
-/// The pids the adapter logged ("started tool pid N") with --fmu-log.
-std::vector<pid_t> logged_tool_pids(const std::string& output)
-{
-    std::vector<pid_t> pids;
-    const std::regex started("started tool pid ([0-9]+)");
-    for (auto it = std::sregex_iterator(output.begin(), output.end(), started); it != std::sregex_iterator(); ++it)
-        pids.push_back(static_cast<pid_t>(std::stol((*it)[1])));
-    return pids;
-}
-
 } // namespace
 
 TEST(EndToEnd, MassScenarioMatchesTheNativeFmuBitForBit)
@@ -118,8 +107,8 @@ TEST(EndToEnd, CrashingToolStopsTheRunWithAClearErrorAndACompleteCsv)
     EXPECT_EQ(csv.back()[0], "0.5");
     std::ifstream summary(dir / "out" / "summary.json");
     EXPECT_EQ(nlohmann::json::parse(summary)["status"], "error");
-    for (pid_t pid : logged_tool_pids(r.output)) EXPECT_FALSE(test::alive(pid)) << pid;
-    EXPECT_EQ(logged_tool_pids(r.output).size(), 1u);
+    for (pid_t pid : test::logged_tool_pids(r.output)) EXPECT_FALSE(test::alive(pid)) << pid;
+    EXPECT_EQ(test::logged_tool_pids(r.output).size(), 1u);
 }
 
 TEST(EndToEnd, HungToolStopsTheRunAfterTheTimeout)
@@ -141,7 +130,7 @@ TEST(EndToEnd, HungToolStopsTheRunAfterTheTimeout)
     EXPECT_NE(r.output.find("hanging on purpose"), std::string::npos) << r.output;
     const auto csv = read_csv(dir / "out" / "results.csv");
     EXPECT_EQ(csv.back()[0], "0.5");
-    const auto pids = logged_tool_pids(r.output);
+    const auto pids = test::logged_tool_pids(r.output);
     EXPECT_EQ(pids.size(), 2u);
     for (pid_t pid : pids) EXPECT_FALSE(test::alive(pid)) << pid;
 }

@@ -68,16 +68,6 @@ nlohmann::json read_summary(const fs::path& out)
     return nlohmann::json::parse(in);
 }
 
-/// The pids the adapter logged ("started tool pid N") with --fmu-log.
-std::vector<pid_t> logged_tool_pids(const std::string& output)
-{
-    std::vector<pid_t> pids;
-    const std::regex started("started tool pid ([0-9]+)");
-    for (auto it = std::sregex_iterator(output.begin(), output.end(), started); it != std::sregex_iterator(); ++it)
-        pids.push_back(static_cast<pid_t>(std::stol((*it)[1])));
-    return pids;
-}
-
 /// Nothing is left running: the tools are gone and no orphan was re-parented to this (sub-reaper) process.
 void expect_nothing_left(const std::vector<pid_t>& tools)
 {
@@ -138,7 +128,7 @@ TEST_F(FaultInjection, ToolKilledWithSigkillMidRunStopsTheRunWithAClearError)
     const auto summary = read_summary(out);
     EXPECT_EQ(summary["status"], "error");
     EXPECT_NE(summary["error"].get<std::string>().find("killed by signal 9"), std::string::npos);
-    const auto pids = logged_tool_pids(output);
+    const auto pids = test::logged_tool_pids(output);
     EXPECT_EQ(pids.size(), 2u) << output;
     expect_nothing_left(pids);
 }
@@ -161,7 +151,7 @@ TEST_F(FaultInjection, ToolWritingGarbageStopsTheRunAtThatStep)
     // The initial row and the 50 completed steps up to t = 0.5 s.
     EXPECT_EQ(expect_complete_rows(dir / "out" / "results.csv", 0.01), 51u);
     EXPECT_EQ(read_summary(dir / "out")["status"], "error");
-    const auto pids = logged_tool_pids(r.output);
+    const auto pids = test::logged_tool_pids(r.output);
     EXPECT_EQ(pids.size(), 2u) << r.output;
     expect_nothing_left(pids);
 }
@@ -194,7 +184,7 @@ TEST_F(FaultInjection, DiskFullWhileRecordingStopsTheRunAndKeepsCompleteRows)
     const auto summary = read_summary(out);
     EXPECT_EQ(summary["status"], "error");
     EXPECT_NE(summary["error"].get<std::string>().find("File too large"), std::string::npos);
-    const auto pids = logged_tool_pids(r.output);
+    const auto pids = test::logged_tool_pids(r.output);
     EXPECT_EQ(pids.size(), 1u) << r.output;
     expect_nothing_left(pids);
 }
