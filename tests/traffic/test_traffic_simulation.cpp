@@ -48,7 +48,7 @@ TEST(Ego, IsPlacedWhereTheInputsSayDeadReckonedToTheStepEnd)
     auto o = options();
     o.ego_route = {"n3_5-n4_5", "n4_5-n5_5"};
     traffic_simulation sim(o);
-    straight_ego ego{{650.5, 998.4, 0.0, 10.0}};
+    straight_ego ego{east_on_row5(10.0)};
     sim.start(at_seconds(0), ego.in);
     EXPECT_FALSE(sim.ego_in_network());
     EXPECT_NEAR(sim.outputs().speed_limit, 50 / 3.6, 0.01);
@@ -75,7 +75,7 @@ TEST(Ego, StartsAtTheGivenTime)
     auto o = options();
     o.ego_route = {"n3_5-n4_5"};
     traffic_simulation sim(o);
-    straight_ego ego{{650.5, 998.4, 0.0, 5.0}};
+    straight_ego ego{east_on_row5(5.0)};
     sim.start(at_seconds(7.5), ego.in);
     sim.step(std::chrono::milliseconds(100), ego.in);
     EXPECT_DOUBLE_EQ(libsumo::Simulation::getTime(), 7.6);
@@ -87,7 +87,7 @@ TEST(Ego, AFollowerBrakesBehindTheEgoWhenItStops)
     auto o = options();
     o.ego_route = {"n3_5-n4_5", "n4_5-n5_5", "n5_5-n6_5"};
     traffic_simulation sim(o);
-    straight_ego ego{{650.5, 998.4, 0.0, 10.0}};
+    straight_ego ego{east_on_row5(10.0)};
     sim.start(at_seconds(0), ego.in);
     sim.step(step20, ego.in);
     ego.advance(0.02);
@@ -123,7 +123,7 @@ TEST(Ego, DrivenThroughAStandingCarItCountsAsTheEgosCollision)
     auto o = options();
     o.ego_route = {"n3_5-n4_5", "n4_5-n5_5"};
     traffic_simulation sim(o);
-    straight_ego ego{{650.5, 998.4, 0.0, 10.0}};
+    straight_ego ego{east_on_row5(10.0)};
     sim.start(at_seconds(0), ego.in);
     // a car standing 100 m into the edge, in the ego's lane; the ego is moved by its inputs and never brakes
     sim.api().add_vehicle("standing", "adas_ego_route", "car", "0", "100", "0");
@@ -279,7 +279,7 @@ TEST(Ego, IsAddedAgainWhenSumoNoLongerKnowsIt)
     auto o = options();
     o.ego_route = {"n3_5-n4_5", "n4_5-n5_5"};
     traffic_simulation sim(o);
-    straight_ego ego{{650.5, 998.4, 0.0, 10.0}};
+    straight_ego ego{east_on_row5(10.0)};
     sim.start(at_seconds(0), ego.in);
     for (int k = 0; k < 100; ++k) {
         if (k == 50) libsumo::Vehicle::remove("ego"); // as SUMO does when a vehicle arrives
@@ -296,7 +296,7 @@ TEST(Ego, MayLeaveTheRoadForAWhile)
     auto o = options(city(), 0.02);
     o.ego_route = {"n3_5-n4_5", "n4_5-n5_5"};
     traffic_simulation sim(o);
-    straight_ego ego{{650.5, 998.4, 0.0, 10.0}};
+    straight_ego ego{east_on_row5(10.0)};
     sim.start(at_seconds(0), ego.in);
     for (int k = 0; k < 300; ++k) {
         ego.in.y = k > 100 && k < 200 ? 1023.4 : 998.4; // 25 m into the block and back
@@ -318,7 +318,7 @@ TEST(Steps, ManySumoStepsPerCommunicationStep)
     auto o = options();
     o.ego_route = {"n3_5-n4_5"};
     traffic_simulation sim(o);
-    straight_ego ego{{650.5, 998.4, 0.0, 10.0}};
+    straight_ego ego{east_on_row5(10.0)};
     sim.start(at_seconds(0), ego.in);
     sim.step(std::chrono::milliseconds(100), ego.in); // five SUMO steps, the ego dead-reckoned in each
     EXPECT_DOUBLE_EQ(libsumo::Simulation::getTime(), 0.1);
@@ -329,9 +329,9 @@ TEST(Errors, AStepThatIsNoMultipleOfTheStepLength)
 {
     auto o = options();
     traffic_simulation sim(o);
-    sim.start(at_seconds(0), {650.5, 998.4, 0, 0});
+    sim.start(at_seconds(0), east_on_row5(0));
     try {
-        sim.step(std::chrono::milliseconds(30), {650.5, 998.4, 0, 0});
+        sim.step(std::chrono::milliseconds(30), east_on_row5(0));
         FAIL() << "no error";
     } catch (const adas::error& e) {
         EXPECT_NE(std::string(e.what()).find("not a multiple of the SUMO step_length 0.02 s"), std::string::npos)
@@ -346,7 +346,7 @@ TEST(Errors, AnUnknownEdgeInTheEgoRoute)
     o.ego_route = {"n3_5-n4_5", "no_such_edge"};
     traffic_simulation sim(o);
     try {
-        sim.start(at_seconds(0), {650.5, 998.4, 0, 0});
+        sim.start(at_seconds(0), east_on_row5(0));
         FAIL() << "no error";
     } catch (const adas::error& e) {
         const std::string m = e.what();
@@ -361,8 +361,8 @@ TEST(Errors, AnEgoRouteWhoseEdgesDoNotConnect)
     o.ego_route = {"n3_5-n4_5", "n8_8-n8_9"};
     traffic_simulation sim(o);
     try {
-        sim.start(at_seconds(0), {650.5, 998.4, 0, 0});
-        sim.step(step20, {650.5, 998.4, 0, 0});
+        sim.start(at_seconds(0), east_on_row5(0));
+        sim.step(step20, east_on_row5(0));
         FAIL() << "no error";
     } catch (const adas::error& e) {
         EXPECT_NE(std::string(e.what()).find("ego_route: edge 'n8_8-n8_9' does not follow 'n3_5-n4_5'"),
@@ -376,7 +376,7 @@ TEST(Errors, AnEgoFarFromEveryRoad)
     auto o = options();
     o.ego_route = {"n3_5-n4_5"};
     traffic_simulation sim(o);
-    sim.start(at_seconds(0), {650.5, 998.4, 0, 0});
+    sim.start(at_seconds(0), east_on_row5(0));
     try {
         sim.step(step20, {-5000, -5000, 0, 0});
         FAIL() << "no error";

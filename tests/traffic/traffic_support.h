@@ -34,6 +34,10 @@ struct straight_ego {
     }
 };
 
+/// The ego's start pose of most tests: eastbound on row 5 (y = 1000 - 1.6) on edge n3_5-n4_5, 50.5 m east of node n3_5
+/// (x = 650.5), at `speed` m/s.
+inline ego_input east_on_row5(double speed) { return {650.5, 998.4, 0.0, speed}; }
+
 inline const sim_duration step20 = std::chrono::milliseconds(20);
 
 } // namespace adas::traffic::test
