@@ -13,12 +13,13 @@ import argparse
 import hashlib
 import json
 import pathlib
-import subprocess
 import sys
 import tempfile
 import time
 
-ROOT = pathlib.Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "support"))
+from scenario_build import add_build_options, run_cosim, scd_platform_for_build, scenario_for_build  # noqa: E402
+
 COMPARED = ["results.csv", "can0.log", "drive.log", "scd_ecu1.trace.csv", "scd_ecu2.trace.csv"]
 
 
@@ -28,9 +29,7 @@ def digest(path):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--cosim", required=True, help="build/bin/adas-cosim")
-    ap.add_argument("--fmu-dir", required=True, help="build/fmus")
-    ap.add_argument("--firmware-dir", required=True, help="build/firmware")
+    add_build_options(ap)
     ap.add_argument("--stop", type=float, default=5.0, help="simulated seconds (the scenario has 60)")
     ap.add_argument("--runs", default="1x1,2x2,2x2,1x2,2x1", help="MASTERxVP thread counts, the first is the reference")
     ap.add_argument("--keep", help="keep the runs in this directory instead of a temporary one")
@@ -40,29 +39,22 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         tmp = pathlib.Path(args.keep) if args.keep else pathlib.Path(tmp)
         tmp.mkdir(parents=True, exist_ok=True)
-        ssd = (ROOT / "scenarios" / "city_scd.ssd").read_text()
-        assert "../build/fmus/" in ssd
-        (tmp / "city_scd.ssd").write_text(ssd.replace("../build/fmus/", args.fmu_dir.rstrip("/") + "/"))
+        ssd = scenario_for_build("city_scd", args.fmu_dir, tmp)
         failures = []
         reference = None
         for i, (master, vp) in enumerate(runs):
             out = tmp / f"run{i}_{master}x{vp}"
             out.mkdir(parents=True, exist_ok=True)
             # the SCD platform with this build's firmware and its task traces in this run's directory
-            platform = (ROOT / "ecu_apps" / "sc" / "scd" / "platform.json").read_text()
-            platform = platform.replace("../../../build/firmware/", args.firmware_dir.rstrip("/") + "/")
-            platform = platform.replace("../../../build/", str(out) + "/")
-            (out / "platform.json").write_text(platform)
-            cmd = [args.cosim, "run", str(tmp / "city_scd.ssd"), "--stop", str(args.stop), "-q", "--out", str(out),
-                   "--threads", str(master), "--record-drive", str(out / "drive.log"),
-                   "--param", f"vp.platform={out / 'platform.json'}", "--param", f"vp.threads={vp}",
+            platform = scd_platform_for_build(args.firmware_dir, out, out / "platform.json")
+            cmd = [args.cosim, "run", ssd, "--stop", args.stop, "-q", "--out", out,
+                   "--threads", master, "--record-drive", out / "drive.log",
+                   "--param", f"vp.platform={platform}", "--param", f"vp.threads={vp}",
                    "--param", f"vp.can_trace={out / 'can0.log'}", "--param", f"vp.stats_file={out / 'vp_stats.json'}"]
             t0 = time.monotonic()
-            r = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
-            wall = time.monotonic() - t0
-            if r.returncode != 0:
-                print(" ".join(cmd), r.stdout, r.stderr, sep="\n")
+            if not run_cosim(cmd):
                 return 1
+            wall = time.monotonic() - t0
             summary = json.loads((out / "summary.json").read_text())
             stats = json.loads((out / "vp_stats.json").read_text())
             digests = {name: digest(out / name) for name in COMPARED}

@@ -12,7 +12,8 @@ import subprocess
 import sys
 import tempfile
 
-ROOT = pathlib.Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "support"))
+from scenario_build import ROOT, add_build_options, run_cosim, scd_platform_for_build, scenario_for_build  # noqa: E402
 
 
 def check(cond, what, failures):
@@ -23,9 +24,7 @@ def check(cond, what, failures):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--cosim", required=True, help="build/bin/adas-cosim")
-    ap.add_argument("--fmu-dir", required=True, help="build/fmus")
-    ap.add_argument("--firmware-dir", required=True, help="build/firmware")
+    add_build_options(ap)
     ap.add_argument("--stop", type=float, default=8.0, help="simulated seconds")
     ap.add_argument("--scale", type=float, default=0.3, help="traffic.scale (the scenario has 1)")
     args = ap.parse_args()
@@ -33,20 +32,12 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         tmp = pathlib.Path(tmp)
         # the scenario and the SCD platform pointing at this build's FMUs and firmware, the task traces in tmp
-        ssd = (ROOT / "scenarios" / "city_stress_scd.ssd").read_text()
-        assert "../build/fmus/" in ssd
-        (tmp / "city_stress_scd.ssd").write_text(ssd.replace("../build/fmus/", args.fmu_dir.rstrip("/") + "/"))
-        platform = (ROOT / "ecu_apps" / "sc" / "scd" / "platform.json").read_text()
-        platform = platform.replace("../../../build/firmware/", args.firmware_dir.rstrip("/") + "/")
-        platform = platform.replace("../../../build/", str(tmp) + "/")
-        (tmp / "scd_platform.json").write_text(platform)
+        ssd = scenario_for_build("city_stress_scd", args.fmu_dir, tmp)
+        platform = scd_platform_for_build(args.firmware_dir, tmp, tmp / "scd_platform.json")
         out = tmp / "out"
-        cmd = [args.cosim, "run", str(tmp / "city_stress_scd.ssd"), "--stop", str(args.stop), "-q",
-               "--out", str(out), "--param", f"traffic.scale={args.scale}",
-               "--param", f"vp.platform={tmp / 'scd_platform.json'}"]
-        r = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
-        if r.returncode != 0:
-            print(" ".join(cmd), r.stdout, r.stderr, sep="\n")
+        cmd = [args.cosim, "run", ssd, "--stop", args.stop, "-q", "--out", out,
+               "--param", f"traffic.scale={args.scale}", "--param", f"vp.platform={platform}"]
+        if not run_cosim(cmd):
             return 1
         r = subprocess.run([sys.executable, str(ROOT / "scripts" / "drive_metrics.py"), str(out)],
                            capture_output=True, text=True)
