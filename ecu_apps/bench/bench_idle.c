@@ -17,8 +17,7 @@ static void on_tick(void)
 
 int main(void)
 {
-    vic_attach(timer_irq_source(0), 0, on_tick);
-    timer_start_periodic(0, 1000);
+    timer_start_periodic_irq(0, 1000, 0, on_tick);
     irq_enable();
     for (;;) wfi();
 }

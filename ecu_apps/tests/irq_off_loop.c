@@ -20,8 +20,7 @@ static void on_tick(void)
 
 int main(void)
 {
-    vic_attach(timer_irq_source(1), 0, on_tick);
-    timer_start_periodic(1, 1000); /* 1 ms */
+    timer_start_periodic_irq(1, 1000, 0, on_tick); /* 1 ms */
     irq_enable();
     while (ticks < 5) wfi();
     printf("irq_off_loop: %u ticks, masking interrupts for good (mode %d)\n", ticks, MODE);

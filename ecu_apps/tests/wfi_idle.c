@@ -13,8 +13,7 @@ static void on_tick(void)
 
 int main(void)
 {
-    vic_attach(timer_irq_source(1), 0, on_tick);
-    timer_start_periodic(1, 10000); /* 10 ms */
+    timer_start_periodic_irq(1, 10000, 0, on_tick); /* 10 ms */
     irq_enable();
     while (ticks < 100) wfi();
     printf("wfi_idle: %u ticks\n", ticks);

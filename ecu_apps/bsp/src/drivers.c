@@ -122,6 +122,12 @@ void timer_start_periodic(unsigned t, uint32_t ticks)
     REG32(b + TIMER_CONTROL) = TIMER_CTL_ENABLE | TIMER_CTL_PERIODIC | TIMER_CTL_INTEN | TIMER_CTL_32BIT;
 }
 
+void timer_start_periodic_irq(unsigned t, uint32_t ticks, unsigned priority, irq_handler handler)
+{
+    vic_attach(timer_irq_source(t), priority, handler);
+    timer_start_periodic(t, ticks);
+}
+
 void timer_start_oneshot(unsigned t, uint32_t ticks)
 {
     const uint32_t b = timer_base(t);

@@ -5,8 +5,13 @@
 
 #include <stdint.h>
 
+#include "bsp/vic.h"
+
 /* Interrupts every `ticks` ticks (32-bit, prescale 1) until stopped. */
 void timer_start_periodic(unsigned timer, uint32_t ticks);
+/* A periodic tick: installs `handler` for the timer's VIC source in slot `priority` (vic_attach), then starts the
+ * timer (timer_start_periodic). The handler acknowledges each tick with timer_clear_irq(timer). */
+void timer_start_periodic_irq(unsigned timer, uint32_t ticks, unsigned priority, irq_handler handler);
 /* One interrupt after `ticks` ticks. */
 void timer_start_oneshot(unsigned timer, uint32_t ticks);
 void timer_stop(unsigned timer);

@@ -19,8 +19,7 @@ static void on_tick(void)
 int main(void)
 {
     if (can_init(0) != 0) return 2;
-    vic_attach(timer_irq_source(0), 0, on_tick);
-    timer_start_periodic(0, 2000); /* 1 MHz TIMCLK: 2 ms */
+    timer_start_periodic_irq(0, 2000, 0, on_tick); /* 1 MHz TIMCLK: 2 ms */
     irq_enable();
     for (;;) wfi();
 }
