@@ -68,14 +68,21 @@ fi
 
 # halt_on_error: the first report ends the process with an error, so a test cannot pass over one.
 # The children (tool processes, SUMO through libsumo, FMUs in the master) inherit these variables.
+# Every report goes to a file of its own in $reports (log_path, named <kind>.<program>.<pid>): a tool process's report
+# would otherwise only show as a warning in its FMU's log (the master survives a tool that exits with an error), and a
+# test could pass over it. After CTest, any file there fails the run.
+reports="$root/$build_dir/sanitizer-reports"
+rm -rf "$reports"
+mkdir -p "$reports"
+log="log_exe_name=1:log_path=$reports/$kind"
 case "$kind" in
   asan)
-    export ASAN_OPTIONS="halt_on_error=1:abort_on_error=0:detect_leaks=1:detect_stack_use_after_return=0:strict_string_checks=1:check_initialization_order=1:detect_odr_violation=0${ASAN_EXTRA:+:$ASAN_EXTRA}"
-    export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:suppressions=$supp/ubsan.supp"
+    export ASAN_OPTIONS="halt_on_error=1:abort_on_error=0:detect_leaks=1:detect_stack_use_after_return=0:strict_string_checks=1:check_initialization_order=1:detect_odr_violation=0:$log${ASAN_EXTRA:+:$ASAN_EXTRA}"
+    export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:suppressions=$supp/ubsan.supp:$log"
     export LSAN_OPTIONS="suppressions=$supp/lsan.supp:print_suppressions=0"
     ;;
   tsan)
-    export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$supp/tsan.supp${TSAN_EXTRA:+:$TSAN_EXTRA}"
+    export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$supp/tsan.supp:$log${TSAN_EXTRA:+:$TSAN_EXTRA}"
     ;;
 esac
 cd "$build_dir"
@@ -86,4 +93,22 @@ if [ ${#subset[@]} -gt 0 ] || [ -n "${TARGETS:-}" ]; then
   [ -x bin/fmu_smoke ] || subset_exclude="$subset_exclude|^fmu_smoke\$"
   ctest_args=(-E "$subset_exclude")
 fi
-ctest --output-on-failure -j "$jobs" --timeout 600 "${ctest_args[@]}" "$@"
+status=0
+ctest --output-on-failure -j "$jobs" --timeout 600 "${ctest_args[@]}" "$@" || status=$?
+
+shopt -s nullglob
+found=("$reports"/*)
+if [ ${#found[@]} -gt 0 ]; then
+  echo "sanitize.sh: ${#found[@]} sanitizer report(s) in $reports (a failed test above may be one of them):" >&2
+  for f in "${found[@]}"; do
+    echo "---- $(basename "$f")" >&2
+    head -n 40 "$f" >&2
+  done
+  exit 1
+fi
+if [ "$status" -ne 0 ]; then
+  echo "sanitize.sh: CTest failed (exit $status) with no sanitizer report: the failures above are the tests' own" >&2
+else
+  echo "sanitize.sh: no sanitizer report"
+fi
+exit "$status"

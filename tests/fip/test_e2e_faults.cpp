@@ -10,6 +10,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -75,6 +76,17 @@ void expect_nothing_left(const std::vector<pid_t>& tools)
     // An orphan re-parented to us may need a moment to show; wait briefly for none to appear.
     std::this_thread::sleep_for(50ms);
     for (const auto& child : test::children_of()) {
+#if ADAS_SANITIZE_ADDRESS
+        // LeakSanitizer checks a tool's leaks at exit from a tracer task it clones off the tool. When the adapter
+        // stops the tool's process group during that check (the tool exits on the closed connection while the
+        // adapter's SIGTERM comes), the tracer ends as a zombie re-parented here. It has ended: reap it. A running
+        // orphan, or a tool the master did not reap, still fails.
+        const bool tool = std::find(tools.begin(), tools.end(), child.pid) != tools.end();
+        if (child.state == 'Z' && !tool) {
+            ::waitpid(child.pid, nullptr, 0);
+            continue;
+        }
+#endif
         ADD_FAILURE() << "orphan process " << child.pid << " (state " << child.state << ") outlived the master";
         ::kill(child.pid, SIGKILL);
         ::waitpid(child.pid, nullptr, 0);
