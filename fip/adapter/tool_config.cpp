@@ -49,8 +49,10 @@ std::optional<std::chrono::milliseconds> env_seconds(const char* name)
     if (!text || !*text) return std::nullopt;
     char* end = nullptr;
     const double s = std::strtod(text, &end);
-    if (end == text || *end != '\0' || !(s > 0) || !std::isfinite(s))
-        throw error(std::string(name) + "='" + text + "' is not a positive number of seconds (e.g. " + name + "=2.5)");
+    // At most a year, as timeouts.*_s in fip.json: larger values would overflow the milliseconds below.
+    if (end == text || *end != '\0' || !(s > 0) || !(s <= 365.0 * 86400.0))
+        throw error(std::string(name) + "='" + text + "' is not a positive number of seconds, at most a year (e.g. " +
+                    name + "=2.5)");
     return std::chrono::milliseconds(static_cast<std::int64_t>(std::ceil(s * 1000.0)));
 }
 

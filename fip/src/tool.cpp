@@ -1,5 +1,7 @@
 #include "adas/fip/tool.h"
 
+#include <cmath>
+#include <csignal>
 #include <cstdlib>
 #include <iostream>
 #include <map>
@@ -10,6 +12,22 @@
 #include "adas/fip/frame.h"
 
 namespace adas::fip {
+
+// --- times from the adapter ---------------------------------------------------------------------------------------
+
+namespace {
+
+/// A time or step size of a command, in seconds, checked before it becomes a sim_time (int64 nanoseconds, ±292
+/// years): NaN, infinities and magnitudes past a billion seconds (31 years) are errors the adapter is told about.
+double checked_seconds(double s, const char* what)
+{
+    if (!std::isfinite(s) || std::fabs(s) > 1e9)
+        throw adas::error(std::string(what) + " " + std::to_string(s) +
+                          " s is out of range (a finite number of seconds, at most 1e9 in magnitude)");
+    return s;
+}
+
+} // namespace
 
 // --- variable ----------------------------------------------------------------------------------------------------
 
@@ -542,6 +560,8 @@ private:
         case verb::setup: {
             require(phase_ == phase::instantiated, v, "an instantiated FMU, before initialization");
             const setup_command cmd = read_setup(c);
+            checked_seconds(cmd.start, "start time");
+            if (cmd.stop_defined) checked_seconds(cmd.stop, "stop time");
             if (cmd.stop_defined && cmd.stop < cmd.start)
                 throw adas::error("stop time " + std::to_string(cmd.stop) + " s is before start time " +
                                   std::to_string(cmd.start) + " s");
@@ -599,10 +619,10 @@ private:
         case verb::step: {
             read_step(c, step_);
             require(phase_ == phase::stepping, v, "step mode (after 'cexit')");
-            const sim_duration h = from_seconds(step_.h);
+            const sim_duration h = from_seconds(checked_seconds(step_.h, "communication step size"));
             if (h < sim_duration::zero())
                 throw adas::error("negative communication step size " + std::to_string(step_.h) + " s");
-            const sim_time t = step_.t ? at_seconds(*step_.t) : tool_.time_;
+            const sim_time t = step_.t ? at_seconds(checked_seconds(*step_.t, "step start time")) : tool_.time_;
             apply(step_.inputs);
             context_ = step_context;
             step_time_ = t;
@@ -859,6 +879,8 @@ int serve(tool& t, const serve_options& o)
                   << " This program is normally started by its FMU; see --help.\n";
         return 2;
     }
+    // A file size limit reached by the tool's own outputs must be an error the tool reports over FIP, not SIGXFSZ.
+    std::signal(SIGXFSZ, SIG_IGN);
     try {
         t.declared_variables();
         const connection_options copts{o.spin};

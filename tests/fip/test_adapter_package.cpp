@@ -196,6 +196,10 @@ TEST(FipJson, EnvironmentOverridesTheTimeouts)
         EXPECT_NE(std::string(e.what()).find("FIP_TIMEOUT='soon' is not a positive number of seconds"),
                   std::string::npos);
     }
+    for (const char* text : {"1e300", "inf", "nan", "-1", "0"}) {
+        test::scoped_env out_of_range("FIP_TIMEOUT", text);
+        EXPECT_THROW(fip::adapter::load_tool_config(test::fmu_dir("echo") / "resources"), error) << text;
+    }
 }
 
 // Found by fuzz_fip_json (docs/fuzzing.md): a field of another JSON type (here a variable's name that is a number)

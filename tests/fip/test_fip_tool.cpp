@@ -270,6 +270,26 @@ TEST(FipTool, BadCommandsAreAnsweredNotFatal)
     EXPECT_EQ(f.finish(), "returned");
 }
 
+TEST(FipTool, TimesOutOfRangeAreAnsweredNotFatal)
+{
+    adder_tool t;
+    fake_adapter f(t);
+    instantiate(f);
+    EXPECT_EQ(f.call("csetup0,0,1e300,0,0"), "e3 tool 'adder': start time " + std::to_string(1e300) +
+                                                " s is out of range (a finite number of seconds, at most 1e9 in magnitude)");
+    EXPECT_TRUE(f.call("csetup0,0,0,1,1e10").starts_with("e3 tool 'adder': stop time 10000000000.000000 s is out of"));
+    EXPECT_EQ(f.call("csetup0,0,0,1,10"), "asetup");
+    EXPECT_EQ(f.call("center"), "aenter");
+    EXPECT_EQ(f.call("cexit"), "aexit;r5=0;i6=0;b7=0;s8=");
+    EXPECT_TRUE(f.call("cstep1e10").starts_with("e3 tool 'adder': communication step size 10000000000.000000 s is out"));
+    EXPECT_TRUE(f.call("cstep0.1@-2e9").starts_with("e3 tool 'adder': step start time -2000000000.000000 s is out"));
+    EXPECT_EQ(f.call("cstep-0.1"), "e3 tool 'adder': negative communication step size -0.100000 s");
+    EXPECT_EQ(t.steps, 0) << "no bad step reached the tool";
+    EXPECT_EQ(f.call("cstep0.1"), "astep;r5=0;i6=1;b7=0;s8=6e3d31") << "the first step counts 1";
+    EXPECT_EQ(f.call("cfree"), "afree");
+    EXPECT_EQ(f.finish(), "returned");
+}
+
 TEST(FipTool, FmuState)
 {
     adder_tool t;

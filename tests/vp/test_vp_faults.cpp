@@ -94,10 +94,11 @@ void expect_nothing_left(const std::string& output)
     }
 }
 
-/// Runs clock → vp (lane_d_left) for `stop` s with a platform of `vecus` (name, firmware); returns the output.
+/// Runs clock → vp (lane_d_left) for `stop` s with a platform of `vecus` (name, firmware) and `extra` arguments of
+/// adas-cosim run; returns the output.
 adas::test::command_result run_vp_fmu(const adas::test_support::temp_dir& d,
                                       const std::vector<std::pair<std::string, std::string>>& vecus, double stop,
-                                      const std::string& quantum = "1ms")
+                                      const std::string& quantum = "1ms", const std::string& extra = {})
 {
     std::ofstream platform(d / "platform.json");
     platform << R"({"quantum": ")" << quantum << R"(", "vecus": [)";
@@ -114,7 +115,7 @@ adas::test::command_result run_vp_fmu(const adas::test_support::temp_dir& d,
     b.connect("clock.time", "vp.lane_d_left");
     return run_command(adas::test::cosim() + " run " + b.write(d).string() + " -q --fmu-log --out " +
                        (d / "out").string() + " --param vp.platform=" + (d / "platform.json").string() +
-                       " --param vp.lka_mode=1 --param vp.stats_file=" + (d / "stats.json").string());
+                       " --param vp.lka_mode=1 --param vp.stats_file=" + (d / "stats.json").string() + " " + extra);
 }
 
 class VpFaults : public ::testing::Test {
@@ -191,5 +192,33 @@ TEST_F(VpFaults, BabblingNodeSaturatesTheBusAndStarvesTheResidualBus)
     EXPECT_EQ(s["can"]["rbs"]["frames_received"], 0);
     EXPECT_GT(s["can"]["rbs"]["overruns"].get<std::uint64_t>(), 0u);
     EXPECT_EQ(read_json(d / "out" / "summary.json")["status"], "ok");
+    expect_nothing_left(r.output);
+}
+
+// /dev/full fails every write with ENOSPC, as a full disk does (a file size limit fails with EFBIG, handled alike).
+TEST_F(VpFaults, AnOutputFileThatCannotBeWrittenStopsVpRunNamingIt)
+{
+    adas::vp::test::temp_dir d;
+    std::ofstream(d / "p.json") << R"({"vecus": [{"name": "talker", "firmware": ")" << fw("hello")
+                                << R"(", "uart": {"file": "/dev/full", "console": false}}]})";
+    auto r = run_command(vp_run() + " -q --time 10ms " + (d / "p.json").string());
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("talker: writing the UART output file /dev/full failed"), std::string::npos) << r.output;
+    r = run_command(vp_run() + " -q --time 50ms --can-trace /dev/full " + fw("can_flood"));
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("CAN bus can0: writing the trace file /dev/full failed"), std::string::npos) << r.output;
+}
+
+TEST_F(VpFaults, ACanTraceThatCannotBeWrittenStopsTheCoSimulationWithCompleteRows)
+{
+    adas::vp::test::temp_dir d;
+    const auto r = run_vp_fmu(d, {{"babbler", "can_flood"}}, 1.0, "1ms", "--param vp.can_trace=/dev/full");
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("CAN bus can0: writing the trace file /dev/full failed"), std::string::npos) << r.output;
+    // The trace's buffer fills within the first steps; every step before the failing one is in results.csv.
+    const auto rows = read_complete_rows(d / "out" / "results.csv");
+    EXPECT_GE(rows.size(), 2u) << "the header and t = 0 at least";
+    EXPECT_LT(rows.size(), 1u + 501u) << "the run stopped early";
+    EXPECT_EQ(read_json(d / "out" / "summary.json")["status"], "error");
     expect_nothing_left(r.output);
 }

@@ -105,6 +105,8 @@ int main(int argc, char** argv)
         g_platform = &p;
         std::signal(SIGINT, on_signal);
         std::signal(SIGTERM, on_signal);
+        // Output files past a file size limit (ulimit -f): a write error that names the file, not SIGXFSZ.
+        std::signal(SIGXFSZ, SIG_IGN);
         p.run(limit);
         p.finish();
         g_platform = nullptr;

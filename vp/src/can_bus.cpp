@@ -159,6 +159,7 @@ void can_bus::trace_to(const std::filesystem::path& file)
     trace_.close();
     trace_.clear();
     trace_.open(file, std::ios::out | std::ios::trunc);
+    trace_file_ = file;
     if (!trace_)
         throw error("CAN bus " + name_ + ": cannot write the trace file " + file.string() +
                     " (does its directory exist and is it writable?)");
@@ -216,7 +217,10 @@ void can_bus::commit(std::size_t winner, sim_time start)
     ++stats_.frames;
     stats_.bits += bits;
     stats_.busy += length;
-    if (trace_.is_open()) trace_ << candump_line(p.request.frame, end, name_) << '\n';
+    if (trace_.is_open()) {
+        trace_ << candump_line(p.request.frame, end, name_) << '\n';
+        check_trace();
+    }
     for (std::size_t n = 0; n < nodes_.size(); ++n)
         if (n == p.node)
             nodes_[n]->transmitted(p.request.tag, end);
@@ -226,7 +230,16 @@ void can_bus::commit(std::size_t winner, sim_time start)
 
 void can_bus::flush()
 {
-    if (trace_.is_open()) trace_.flush();
+    if (!trace_.is_open()) return;
+    trace_.flush();
+    check_trace();
+}
+
+void can_bus::check_trace() const
+{
+    if (!trace_)
+        throw error("CAN bus " + name_ + ": writing the trace file " + trace_file_.string() +
+                    " failed (is the disk full, or the file over a size limit?)");
 }
 
 double can_bus::load(sim_duration elapsed) const

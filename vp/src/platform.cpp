@@ -1,6 +1,7 @@
 #include "adas/vp/platform.h"
 
 #include <chrono>
+#include <exception>
 #include <limits>
 
 #include "adas/core/error.h"
@@ -124,8 +125,18 @@ void platform::finish()
 {
     if (finished_output_) return;
     finished_output_ = true;
-    for (auto* v : vecu_ptrs_) v->finish();
-    for (auto* b : bus_ptrs_) b->flush();
+    // Every vECU and bus flushes what it has even if another one's file failed; the first failure is thrown.
+    std::exception_ptr failure;
+    const auto keep = [&](const auto& flush) {
+        try {
+            flush();
+        } catch (...) {
+            if (!failure) failure = std::current_exception();
+        }
+    };
+    for (auto* v : vecu_ptrs_) keep([v] { v->finish(); });
+    for (auto* b : bus_ptrs_) keep([b] { b->flush(); });
+    if (failure) std::rethrow_exception(failure);
 }
 
 } // namespace adas::vp

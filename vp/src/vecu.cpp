@@ -275,6 +275,18 @@ void vecu::flush_outputs()
         if (trace_history_.size() < (1u << 20)) trace_history_.push_back(t);
         if (trace_file_.is_open()) trace_file_ << t.time.time_since_epoch().count() << "," << t.value << "\n";
     }
+    check_output_files();
+}
+
+void vecu::check_output_files() const
+{
+    // A stream that failed a write stays failed: what it buffered after that is lost, so the run stops here.
+    const auto failed = [&](const char* what, const std::filesystem::path& file) {
+        throw error(ctx_.name() + ": writing the " + what + " " + file.string() +
+                    " failed (is the disk full, or the file over a size limit?)");
+    };
+    if (uart_file_.is_open() && !uart_file_) failed("UART output file", config_.uart.file);
+    if (trace_file_.is_open() && !trace_file_) failed("trace file", config_.trace_file);
 }
 
 void vecu::finish()
@@ -289,6 +301,7 @@ void vecu::finish()
     std::fflush(stdout);
     if (uart_file_.is_open()) uart_file_.flush();
     if (trace_file_.is_open()) trace_file_.flush();
+    check_output_files();
 }
 
 vecu_stats vecu::stats() const

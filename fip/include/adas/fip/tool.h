@@ -246,7 +246,8 @@ void describe_variables(tool& t, std::ostream& out);
 /// Runs the tool: --help / --fip-describe print and return 0; otherwise connects (--fip, FIP_ENDPOINT) or listens
 /// (--fip-listen) and runs serve_connection(). Returns 0 after `cfree`; 1 when the connection is lost (EOF: the
 /// master died — a message on stderr says so) or broken (bad frame), or connecting fails; 2 on bad options, an
-/// unknown argument, or no endpoint. Never throws.
+/// unknown argument, or no endpoint. Never throws. Before connecting it ignores SIGXFSZ for the process: a tool
+/// writing past a file size limit (ulimit -f) gets a write error it reports, instead of dying (docs/failure.md).
 int serve(tool& t, int argc, char** argv);
 /// The same with parsed options (a tool that has its own options calls extract_serve_options() first).
 int serve(tool& t, const serve_options& options);

@@ -101,7 +101,8 @@ public:
     void trace_to(const std::filesystem::path& file);
     /// Runs the bus up to `boundary` (see the file comment). Call at every quantum boundary, in time order.
     void exchange(sim_time boundary);
-    /// Flushes the trace.
+    /// Flushes the trace. Writing a frame or flushing throws adas::error once the trace file could not be written
+    /// (disk full, a file size limit), naming the bus and the file.
     void flush();
 
     const std::string& name() const { return name_; }
@@ -132,6 +133,8 @@ private:
     sim_time idle_at_{};           // when the bus is next idle
     can_bus_stats stats_;
     std::ofstream trace_;
+    std::filesystem::path trace_file_;
+    void check_trace() const;
 };
 
 /// candump-format line for a frame ended at `at`: "(seconds.micro) bus ID#DATA" (3 hex digits for standard,

@@ -92,7 +92,8 @@ public:
     /// Writes what the quantum produced (UART output, log, trace) to its sinks. Looks only at the vECU's boundary
     /// line when the quantum produced nothing and the vECU still runs (the usual case).
     void end_quantum();
-    /// Flushes everything still buffered (end of the run).
+    /// Flushes everything still buffered (end of the run). Throws adas::error if an output file could not be
+    /// written (disk full, a file size limit), naming the vECU and the file.
     void finish();
 
     // --- the vECU's own thread ---
@@ -140,6 +141,7 @@ private:
     void on_exit(std::uint32_t code);
     void write_console(const std::string& text);
     void flush_outputs();
+    void check_output_files() const;
     void note_boundary();
 
     vecu_config config_;
