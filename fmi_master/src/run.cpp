@@ -1,5 +1,7 @@
 #include "adas/master/run.h"
 
+#include <exception>
+
 #include "adas/core/error.h"
 
 namespace adas::master {
@@ -25,7 +27,17 @@ void run_to_end(execution& ex, std::span<observer* const> observers, const std::
     } catch (const std::exception& e) {
         failure = e.what();
     }
-    for (auto* o : observers) o->finished(ex, failure);
+    // Every observer hears the end, even if one of them fails to (a summary that cannot be written): the first such
+    // failure is thrown after them all; its message carries the run's own error, if there was one.
+    std::exception_ptr observer_failure;
+    for (auto* o : observers) {
+        try {
+            o->finished(ex, failure);
+        } catch (...) {
+            if (!observer_failure) observer_failure = std::current_exception();
+        }
+    }
+    if (observer_failure) std::rethrow_exception(observer_failure);
     if (!failure.empty()) throw error(failure);
 }
 

@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "adas/core/error.h"
 #include "adas/master/execution.h"
 
 namespace adas::master {
@@ -58,6 +59,12 @@ void run_summary::finished(const execution& ex, const std::string& error)
     if (pacer_) j["realtime_overruns"] = pacer_->overruns();
     std::ofstream out(file_);
     out << j.dump(2) << '\n';
+    out.close();
+    if (!out) {
+        std::string what = "cannot write the run summary " + file_.string() + " (is the disk full, or is it a directory?)";
+        if (!error.empty()) what += "; the run itself failed: " + error;
+        throw adas::error(what);
+    }
 }
 
 } // namespace adas::master

@@ -115,6 +115,33 @@ TEST(Cli, FailingRunExitsNonZeroAndKeepsEveryCompletedStep)
     EXPECT_NE(s["error"].get<std::string>().find("fmi2DoStep"), std::string::npos);
 }
 
+TEST(Cli, ASummaryThatCannotBeWrittenFailsTheRunAndKeepsTheResults)
+{
+    temp_dir d;
+    ssd_builder b;
+    b.component("clock", "clock");
+    b.stop = 0.1;
+    b.base_step = "0.01";
+    const auto ssd = b.write(d);
+    std::filesystem::create_directories(d / "out" / "summary.json"); // a directory where the file should go
+    auto r = run_command(cosim() + " run " + ssd.string() + " --out " + (d / "out").string() + " -q");
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("cannot write the run summary " + (d / "out" / "summary.json").string()), std::string::npos)
+        << r.output;
+    EXPECT_EQ(read_csv(d / "out" / "results.csv").size(), 1u + 11u) << "the results are complete";
+
+    // After a failed run the message carries the run's own error too.
+    ssd_builder f;
+    f.component("clock", "clock").component("bad", "failer", 1, {{"fail_at", "0.05"}});
+    f.stop = 0.1;
+    f.base_step = "0.01";
+    r = run_command(cosim() + " run " + f.write(d, "failing.ssd").string() + " --out " + (d / "out").string() + " -q");
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("cannot write the run summary"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("the run itself failed: "), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("fmi2DoStep"), std::string::npos) << r.output;
+}
+
 TEST(Cli, BadInputsGiveClearErrors)
 {
     temp_dir d;

@@ -17,7 +17,9 @@ public:
     /// When the run reached its stop time, before the FMUs are terminated: write out what is held. May throw;
     /// the run then fails with that error.
     virtual void ending(const execution&) {}
-    /// At the end; `error` is empty for a run that reached its stop time. Must not throw.
+    /// At the end; `error` is empty for a run that reached its stop time. May throw (a file it cannot write):
+    /// run_to_end still calls finished() of every other observer, then throws the first such exception, whose
+    /// message should carry `error` too.
     virtual void finished(const execution&, const std::string& error) { (void)error; }
 };
 
