@@ -306,10 +306,11 @@ struct timer_bench : sc_core::sc_module {
 
 TEST_F(PeripheralTest, Sp804TimerWithAnSCThreadAndKernelTime)
 {
-#if defined(ADAS_SANITIZE_ADDRESS)
-    // Debian's SystemC runs SC_THREADs on QuickThreads coroutines, which switch stacks without telling ASan: the
-    // stale stack poisoning then fails a later test with a false stack-use-after-scope (docs/sanitizers.md).
-    GTEST_SKIP() << "SC_THREAD coroutines are invisible to ASan";
+#if defined(ADAS_SANITIZE_ADDRESS) || defined(ADAS_SANITIZE_THREAD)
+    // Debian's SystemC runs SC_THREADs on QuickThreads coroutines, which switch stacks without telling the
+    // sanitizers: under ASan the stale stack poisoning then fails a later test with a false stack-use-after-scope,
+    // and TSan cannot follow the switches either (docs/sanitizers.md).
+    GTEST_SKIP() << "SC_THREAD coroutines are invisible to ASan and TSan";
 #endif
     timer_sp804 timer("timer01", ctx, 1'000'000);
     test::tlm_driver drv("driver", ctx);
