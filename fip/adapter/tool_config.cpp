@@ -1,6 +1,7 @@
 #include "tool_config.h"
 
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <algorithm>
 #include <fstream>
@@ -43,6 +44,35 @@ std::optional<fip::causality> parse_causality(const std::string& c)
 }
 
 /// Seconds from the environment variable `name` (a positive number), if set.
+/// A start value must be of its variable's type, an Integer's within 32 bits (the adapter hands it to fmi2SetInteger;
+/// a float or a larger number would not convert), a Boolean's true, false, 0 or 1.
+void check_start(const json& start, value_type type, const std::string& where)
+{
+    bool ok = false;
+    const char* want = "";
+    switch (type) {
+    case value_type::real:
+        ok = start.is_number();
+        want = "a number";
+        break;
+    case value_type::integer:
+        ok = start.is_number_integer() &&
+             (start.is_number_unsigned() ? start.get<std::uint64_t>() <= INT32_MAX
+                                         : start.get<std::int64_t>() >= INT32_MIN && start.get<std::int64_t>() <= INT32_MAX);
+        want = "an integer from -2147483648 to 2147483647";
+        break;
+    case value_type::boolean:
+        ok = start.is_boolean() || (start.is_number_integer() && (start == 0 || start == 1));
+        want = "true, false, 0 or 1";
+        break;
+    case value_type::string:
+        ok = start.is_string();
+        want = "a string";
+        break;
+    }
+    if (!ok) throw error(where + ": \"start\" must be " + want + " (regenerate the FMU with fip-package)");
+}
+
 std::optional<std::chrono::milliseconds> env_seconds(const char* name)
 {
     const char* text = std::getenv(name);
@@ -168,7 +198,10 @@ tool_config load_tool_config(const fs::path& resources)
     // nlohmann::json throw type_error from get()/value(): it is reported like the checks below.
     try {
         if (!doc.is_object()) throw error(src + ": expected a JSON object");
-        if (doc.value("fip_json_version", 0) != 1)
+        // A number is compared as a number: a float (1e25) is never converted to an int, which would be undefined
+        // behaviour (found by fuzz_fip_json, docs/fuzzing.md). Another type stays a wrong-type error.
+        const bool float_version = doc.contains("fip_json_version") && doc["fip_json_version"].is_number_float();
+        if (float_version || doc.value("fip_json_version", std::int64_t{0}) != 1)
             throw error(src + ": fip_json_version is not 1 (this adapter reads version 1; regenerate the FMU)");
         cfg.model_name = string_field(doc, "model_name", src);
         cfg.guid = string_field(doc, "guid", src);
@@ -192,7 +225,10 @@ tool_config load_tool_config(const fs::path& resources)
             const std::string variability = v.value("variability", "");
             var.tunable = variability == "tunable";
             var.constant = variability == "constant";
-            if (v.contains("start")) var.start = v["start"];
+            if (v.contains("start")) {
+                check_start(v["start"], var.type, where);
+                var.start = v["start"];
+            }
             cfg.variables.push_back(std::move(var));
         }
 

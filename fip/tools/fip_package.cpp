@@ -180,6 +180,9 @@ std::string start_text(const variable_spec& v, const std::string& where)
         return shortest_real(s.get<double>());
     case base_type::integer: {
         if (!s.is_number_integer()) throw package_error(where + ": start must be an integer for an Integer");
+        // An unsigned above INT64_MAX would wrap in get<std::int64_t>(): compare it as unsigned.
+        if (s.is_number_unsigned() && s.get<std::uint64_t>() > INT32_MAX)
+            throw package_error(where + ": start does not fit a 32-bit Integer");
         const auto n = s.get<std::int64_t>();
         if (n < INT32_MIN || n > INT32_MAX) throw package_error(where + ": start does not fit a 32-bit Integer");
         return std::to_string(n);

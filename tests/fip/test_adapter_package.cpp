@@ -226,6 +226,25 @@ TEST(FipJson, FieldsOfTheWrongJsonTypeAreErrors)
                         "string, but is number (regenerate the FMU with fip-package)"),
               std::string::npos);
     EXPECT_NE(error_of(R"({"fip_json_version": "1"})").find("a field has the wrong JSON type"), std::string::npos);
+    // Found by fuzz_fip_json in the final campaign of 2026-12-12: a float version was converted to an int (UB).
+    for (const char* version : {"1.22e25", "1.0", "-1e300"})
+        EXPECT_NE(error_of(std::string(R"({"fip_json_version": )") + version + "}").find("fip_json_version is not 1"),
+                  std::string::npos)
+            << version;
+    // Start values of the wrong type or range would be converted the same way when the FMU is instantiated.
+    const auto var_with_start = [&](const char* type, const char* start) {
+        return error_of(head + R"("variables": [{"name": "u", "type": ")" + type + R"(", "vr": 0, "causality": )"
+                        R"("input", "start": )" + start + "}]}");
+    };
+    EXPECT_NE(var_with_start("Integer", "1e25").find("variable 'u': \"start\" must be an integer from -2147483648"),
+              std::string::npos);
+    EXPECT_NE(var_with_start("Integer", "4294967296").find("\"start\" must be an integer"), std::string::npos);
+    EXPECT_NE(var_with_start("Integer", "18446744073709551615").find("\"start\" must be an integer"), std::string::npos);
+    EXPECT_NE(var_with_start("Boolean", "2").find("\"start\" must be true, false, 0 or 1"), std::string::npos);
+    EXPECT_NE(var_with_start("Real", "\"x\"").find("\"start\" must be a number"), std::string::npos);
+    EXPECT_NE(var_with_start("String", "3").find("\"start\" must be a string"), std::string::npos);
+    for (const char* ok : {"-2147483648", "2147483647"}) EXPECT_EQ(var_with_start("Integer", ok), "no error") << ok;
+    EXPECT_EQ(var_with_start("Boolean", "true"), "no error");
     EXPECT_NE(error_of(head + R"("variables": [], "timeouts": {"call_s": 1e300}})")
                   .find("timeouts.call_s must be a positive number of seconds, at most a year"),
               std::string::npos);
