@@ -34,6 +34,16 @@ nlohmann::json read_json(const std::filesystem::path& file)
     return nlohmann::json::parse(in);
 }
 
+/// A system of one clock, 10 ms steps for `stop` seconds, written into `d`; returns the .ssd.
+std::filesystem::path clock_system(const temp_dir& d, double stop)
+{
+    ssd_builder b;
+    b.component("clock", "clock");
+    b.stop = stop;
+    b.base_step = "0.01";
+    return b.write(d);
+}
+
 } // namespace
 
 TEST(Cli, HelpListsTheCommands)
@@ -118,11 +128,7 @@ TEST(Cli, FailingRunExitsNonZeroAndKeepsEveryCompletedStep)
 TEST(Cli, ASummaryThatCannotBeWrittenFailsTheRunAndKeepsTheResults)
 {
     temp_dir d;
-    ssd_builder b;
-    b.component("clock", "clock");
-    b.stop = 0.1;
-    b.base_step = "0.01";
-    const auto ssd = b.write(d);
+    const auto ssd = clock_system(d, 0.1);
     std::filesystem::create_directories(d / "out" / "summary.json"); // a directory where the file should go
     auto r = run_command(cosim() + " run " + ssd.string() + " --out " + (d / "out").string() + " -q");
     EXPECT_EQ(r.exit_code, 1) << r.output;
@@ -224,11 +230,7 @@ TEST(Cli, InspectPrintsTheVariables)
 TEST(Cli, RealtimePacingTakesAtLeastTheSimulatedTime)
 {
     temp_dir d;
-    ssd_builder b;
-    b.component("clock", "clock");
-    b.stop = 0.3;
-    b.base_step = "0.01";
-    auto ssd = b.write(d);
+    const auto ssd = clock_system(d, 0.3);
     auto r = run_command(cosim() + " run " + ssd.string() + " --realtime --out " + (d / "o").string() + " -q");
     ASSERT_EQ(r.exit_code, 0) << r.output;
     auto s = read_json(d / "o" / "summary.json");
