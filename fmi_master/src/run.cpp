@@ -1,8 +1,7 @@
 #include "adas/master/run.h"
 
-#include <exception>
-
 #include "adas/core/error.h"
+#include "adas/core/first_failure.h"
 
 namespace adas::master {
 
@@ -29,15 +28,9 @@ void run_to_end(execution& ex, std::span<observer* const> observers, const std::
     }
     // Every observer hears the end, even if one of them fails to (a summary that cannot be written): the first such
     // failure is thrown after them all; its message carries the run's own error, if there was one.
-    std::exception_ptr observer_failure;
-    for (auto* o : observers) {
-        try {
-            o->finished(ex, failure);
-        } catch (...) {
-            if (!observer_failure) observer_failure = std::current_exception();
-        }
-    }
-    if (observer_failure) std::rethrow_exception(observer_failure);
+    first_failure observer_failure;
+    for (auto* o : observers) observer_failure.run([&] { o->finished(ex, failure); });
+    observer_failure.rethrow();
     if (!failure.empty()) throw error(failure);
 }
 

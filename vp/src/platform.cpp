@@ -1,10 +1,10 @@
 #include "adas/vp/platform.h"
 
 #include <chrono>
-#include <exception>
 #include <limits>
 
 #include "adas/core/error.h"
+#include "adas/core/first_failure.h"
 #include "adas/vp/kernel.h"
 
 namespace adas::vp {
@@ -126,17 +126,10 @@ void platform::finish()
     if (finished_output_) return;
     finished_output_ = true;
     // Every vECU and bus flushes what it has even if another one's file failed; the first failure is thrown.
-    std::exception_ptr failure;
-    const auto keep = [&](const auto& flush) {
-        try {
-            flush();
-        } catch (...) {
-            if (!failure) failure = std::current_exception();
-        }
-    };
-    for (auto* v : vecu_ptrs_) keep([v] { v->finish(); });
-    for (auto* b : bus_ptrs_) keep([b] { b->flush(); });
-    if (failure) std::rethrow_exception(failure);
+    first_failure failure;
+    for (auto* v : vecu_ptrs_) failure.run([v] { v->finish(); });
+    for (auto* b : bus_ptrs_) failure.run([b] { b->flush(); });
+    failure.rethrow();
 }
 
 } // namespace adas::vp
