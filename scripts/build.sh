@@ -3,11 +3,17 @@
 set -euo pipefail
 if [ "${1:-}" = "--help" ] || [ "${1:-}" = "-h" ]; then
   echo "usage: scripts/build.sh"
-  echo "Configures and builds into build/ (BUILD_DIR, BUILD_TYPE, JOBS override; extra args go to cmake)."
+  echo "Configures and builds into build/ (BUILD_DIR, BUILD_TYPE, JOBS override; extra args go to cmake; ccache is used when installed)."
   exit 0
 fi
 cd "$(dirname "$0")/.."
 build_dir=${BUILD_DIR:-build}
 jobs=${JOBS:-$(nproc)}
-cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=${BUILD_TYPE:-RelWithDebInfo} "$@"
+launcher=()
+# ccache, when installed, makes a rebuild (another worktree, a fresh clone on the same machine) cheap.
+if command -v ccache >/dev/null && [ -z "${CCACHE_DISABLE:-}" ]; then
+  launcher=(-DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+  export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$PWD}
+fi
+cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=${BUILD_TYPE:-RelWithDebInfo} "${launcher[@]}" "$@"
 cmake --build "$build_dir" -j "$jobs"
