@@ -38,13 +38,27 @@ def read_results(results_dir):
     return t, columns
 
 
+# Signals whose values are states (docs/signals.md): their panels are labelled with the states' names.
+STATE_NAMES = {
+    "tls_state": {0: "none", 1: "green", 2: "yellow", 3: "red"},
+    "lka_mode": {0: "off", 1: "keep centre", 2: "avoid departure"},
+    "lane_select": {0: "ongoing", 1: "incoming"},
+}
+
+
+def state_names(column):
+    """The {value: name} of a column whose variable (any component) is a state signal, else None."""
+    return STATE_NAMES.get(column.split(".", 1)[-1])
+
+
 def select(columns, patterns):
     """The columns matching the glob patterns, in the patterns' order."""
     return [c for pattern in patterns for c in columns if fnmatch.fnmatchcase(c[0], pattern)]
 
 
 def plot(runs, out, title, max_panels=12):
-    """One panel per column name of runs = [(label, times, columns)], the runs overlaid; written to out (PNG)."""
+    """One panel per column name of runs = [(label, times, columns)], the runs overlaid; written to out (PNG).
+    Returns each panel's y tick labels by column name (what a reader sees on the axis)."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -60,10 +74,16 @@ def plot(runs, out, title, max_panels=12):
     rows_n = math.ceil(n / cols)
     fig, axes = plt.subplots(rows_n, cols, figsize=(7 * cols, 2.2 * rows_n), sharex=True, squeeze=False)
     for ax, name in zip(axes.flat, names):
+        states = state_names(name)
         for k, (label, t, columns) in enumerate(runs):
             ys = dict(columns).get(name)
             if ys is not None:
-                ax.plot(t, ys, linewidth=1.2, color=f"C{k}", label=label if len(runs) > 1 else None)
+                ax.plot(t, ys, linewidth=1.2, color=f"C{k}", label=label if len(runs) > 1 else None,
+                        drawstyle="steps-post" if states else "default")
+        if states:  # a state's name on its level instead of a bare number
+            ax.set_yticks(list(states))
+            ax.set_yticklabels(list(states.values()), fontsize=7)
+            ax.set_ylim(min(states) - 0.4, max(states) + 0.4)
         ax.set_ylabel(name, fontsize=8)
         ax.grid(True, alpha=0.3)
     for ax in axes.flat[n:]:
@@ -76,6 +96,7 @@ def plot(runs, out, title, max_panels=12):
     fig.tight_layout()
     fig.savefig(out, dpi=110)
     plt.close(fig)
+    return {name: [t.get_text() for t in ax.get_yticklabels()] for ax, name in zip(axes.flat, names)}
 
 
 def main() -> int:

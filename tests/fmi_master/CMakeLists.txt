@@ -29,6 +29,9 @@ if(TARGET vp_fmu AND TARGET traffic_fmu AND TARGET vehicle_fmu AND TARGET adas_f
   target_compile_definitions(test_report PRIVATE ADAS_TEST_FIRMWARE_DIR="${ADAS_FIRMWARE_DIR}")
   add_dependencies(test_report adas-cosim adas_fmu driver_fmu traffic_fmu vehicle_fmu vp_fmu fw_sc_scd_ecu1 fw_sc_scd_ecu2)
 endif()
+# The overview plot's state panels (tls_state, lka_mode) carry the states' names: Debian's python3 + matplotlib.
+add_test(NAME plot_results_state_names COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_plot_results.py)
+set_tests_properties(plot_results_state_names PROPERTIES LABELS fmi_master)
 # The live view's server, controls and observer (civetweb's client in the test); docs/live.md.
 adas_master_test(test_live_server test_live_server.cpp)
 target_link_libraries(test_live_server PRIVATE adas_live civetweb::civetweb nlohmann_json::nlohmann_json)
