@@ -150,7 +150,8 @@ void live_view::publish(const master::execution& ex, const char* state, const st
     j["stop"] = to_seconds(ex.stop_time());
     j["steps"] = ex.steps();
     j["wall"] = std::chrono::duration<double>(now - wall_start_).count();
-    j["rtf"] = wall_dt > 0 ? sim_dt / wall_dt : 0.0;
+    // As summary.json and the progress bar define it: wall per simulated time (< 1 is faster than real time).
+    j["rtf"] = sim_dt > 0 ? wall_dt / sim_dt : 0.0;
     j["speed"] = pacer_.speed();
     j["clients"] = server_.clients();
     auto& sig = j["signals"] = nlohmann::json::object();

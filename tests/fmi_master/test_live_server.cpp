@@ -108,6 +108,17 @@ std::size_t connected_clients(const live::live_server& server)
     return server.clients();
 }
 
+/// clock.time → gain (k = 2), 10 ms steps, stopping at 600 s: longer than any test, which ends it by cancelling.
+std::filesystem::path clock_into_gain(const temp_dir& d)
+{
+    ssd_builder b;
+    b.component("clock", "clock").component("gain", "gain", 1, {{"k", "2"}});
+    b.connect("clock.time", "gain.u");
+    b.stop = 600;
+    b.base_step = "0.01";
+    return b.write(d);
+}
+
 /// run_to_end on a thread of its own, observed by the live view and the pacer; join() gives what it threw ("" if
 /// nothing). A test that ends early (a failed ASSERT) cancels the run and waits for it.
 class background_run {
@@ -265,12 +276,7 @@ TEST(LiveControl, ParsesPauseResumeSpeedAndRejectsTheRest)
 TEST(LiveView, FramesOfARunFollowTheDocumentAndAPauseHoldsSimulatedTime)
 {
     temp_dir d;
-    ssd_builder b;
-    b.component("clock", "clock").component("gain", "gain", 1, {{"k", "2"}});
-    b.connect("clock.time", "gain.u");
-    b.stop = 600; // longer than the test: it ends by cancelling
-    b.base_step = "0.01";
-    const auto sys = ssp::load_system_structure(b.write(d));
+    const auto sys = ssp::load_system_structure(clock_into_gain(d));
     master::execution ex(sys, {});
     live::live_control control;
     live::live_server server(options_for(d), [&](const std::string& m) { control.handle(m); });
@@ -321,6 +327,31 @@ TEST(LiveView, FramesOfARunFollowTheDocumentAndAPauseHoldsSimulatedTime)
     auto last = client.wait_for([](const nlohmann::json& j) { return j.value("state", "") == "failed"; }, &seen);
     ASSERT_FALSE(last.is_null());
     EXPECT_NE(last.value("error", "").find("interrupted"), std::string::npos);
+}
+
+TEST(LiveView, TheRealTimeFactorIsWallPerSimulatedTimeAsInTheSummary)
+{
+    // Paced at half real time, a simulated second takes at least two wall seconds: the frame's rtf is about 2
+    // (wall / simulated, as summary.json and the progress bar have it), not its inverse 0.5.
+    temp_dir d;
+    const auto sys = ssp::load_system_structure(clock_into_gain(d));
+    master::execution ex(sys, {});
+    live::live_control control;
+    live::live_server server(options_for(d), [&](const std::string& m) { control.handle(m); });
+    master::realtime_pacer pacer(0.5);
+    std::atomic<bool> cancel{false};
+    live::live_view_options vo;
+    vo.frame_interval = 20ms;
+    live::live_view view(ex, server, control, pacer, &cancel, vo);
+    ws_client client(server.port());
+    ASSERT_EQ(connected_clients(server), 1u);
+    background_run runner(ex, view, pacer, cancel);
+    std::size_t seen = 0;
+    auto frame = client.wait_for([](const nlohmann::json& j) { return j.value("state", "") == "running" && j.value("t", 0.0) > 0.4; }, &seen);
+    ASSERT_FALSE(frame.is_null());
+    EXPECT_GT(frame["rtf"].get<double>(), 1.2) << frame.dump();
+    cancel = true;
+    runner.join();
 }
 
 TEST(LiveView, StartedPausedItHoldsTimeZeroAndSamplesUnrecordedVariables)

@@ -138,7 +138,9 @@ function draw() {
 const fmt = (v, d = 1) => (v === undefined || v === null ? '–' : (+v).toFixed(d));
 const rows = [
   ['sim time', () => fmt(frame.t, 2) + ' / ' + fmt(frame.stop, 0) + ' s'],
-  ['real-time factor', () => fmt(frame.rtf, 2) + (frame.speed > 0 ? ` (target ×${frame.speed})` : ' (unpaced)')],
+  // rtf is wall per simulated time, as in summary.json; "× real time" is its inverse, the pacer's speed.
+  ['real-time factor', () => fmt(frame.rtf, 3) + (frame.rtf > 0 ? ` (${fmt(1 / frame.rtf, 1)}× real time` : ' (') +
+    (frame.speed > 0 ? `, target ×${frame.speed})` : ', unpaced)')],
   ['frames', () => `${frame.frame} · ${fmt(fps, 1)} fps`],
   ['speed', () => fmt(sig('speed', ['vehicle']) * 3.6, 1) + ' km/h'],
   ['speed limit', () => fmt(sig('speed_limit', ['traffic']) * 3.6, 0) + ' km/h'],
