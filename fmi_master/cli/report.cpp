@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "adas/core/error.h"
+#include "validators.h"
 
 namespace fs = std::filesystem;
 
@@ -40,8 +41,8 @@ CLI::App* add_report_command(CLI::App& app, report_args& a)
                                        "<parent of the first>/<label>_vs_<label>...)");
     report->add_option("--label", a.labels, "Legend label per results directory, in order (default: directory names)");
     report->add_option("--task-start", a.task_start, "Task timeline from this simulated time in s (default 1)");
-    report->add_option("--task-span", a.task_span, "Task timeline length in ms (default 3)")->check(CLI::PositiveNumber);
-    report->add_option("--task-zoom", a.task_zoom, "Zoom window on one job in µs (default 30)")->check(CLI::PositiveNumber);
+    report->add_option("--task-span", a.task_span, "Task timeline length in ms (default 3)")->check(positive());
+    report->add_option("--task-zoom", a.task_zoom, "Zoom window on one job in µs (default 30)")->check(positive());
     report->footer("Runs /usr/bin/python3 (with python3-matplotlib, scripts/setup.sh) on report.py from "
                    "<bin>/../share/adas-cosim/ or the source tree's scripts/; see docs/report.md.");
     return report;

@@ -28,6 +28,7 @@
 #include "adas/core/time.h"
 #include "adas/ssp/system_structure.h"
 #include "child_process.h"
+#include "validators.h"
 
 namespace fs = std::filesystem;
 using ojson = nlohmann::ordered_json;
@@ -114,29 +115,31 @@ std::optional<double> parse_double(const std::string& s)
     return v;
 }
 
-/// The sibling of `scenario` for system configuration `sc`: city_scd.ssd → city_sca.ssd in the same folder.
+/// The system configurations a scenario comes in: the model in the loop (adas) and the paper's SCA–SCD.
+const std::set<std::string> configurations{"adas", "sca", "scb", "scc", "scd"};
+
+/// The sibling of `scenario` for system configuration `sc`: city_scd.ssd → city_sca.ssd (or city_adas.ssd) in the
+/// same folder. `sc` is a configuration's name or the letter of an SC (a … d).
 fs::path sibling(const fs::path& scenario, const std::string& sc)
 {
     const std::string stem = scenario.stem().string();
-    const auto pos = stem.rfind("_sc");
-    if (pos == std::string::npos || pos + 3 >= stem.size())
-        throw error("--sc " + sc + ": " + scenario.string() + " is not named <base>_sc<x>.ssd (e.g. city_scd.ssd), so it "
-                    "has no SC siblings; sweep one of the _sca … _scd scenarios");
+    const auto pos = stem.rfind('_');
+    if (pos == std::string::npos || !configurations.count(stem.substr(pos + 1)))
+        throw error("--sc " + sc + ": " + scenario.string() + " is not named <base>_<sc>.ssd (e.g. city_scd.ssd), so it "
+                    "has no SC siblings; sweep one of the _adas, _sca … _scd scenarios");
     std::string want = lower(sc);
-    if (want.rfind("sc", 0) != 0) want = "sc" + want;
-    const fs::path p = scenario.parent_path() / (stem.substr(0, pos) + "_" + want + scenario.extension().string());
+    if (want.size() == 1 && want >= "a" && want <= "d") want = "sc" + want;
+    if (!configurations.count(want))
+        throw error("--sc " + sc + ": not a system configuration (use adas, sca, scb, scc or scd)");
+    const std::string base = stem.substr(0, pos);
+    const fs::path p = scenario.parent_path() / (base + "_" + want + scenario.extension().string());
     if (!fs::exists(p)) {
-        std::set<std::string> present;
-        std::error_code ec;
-        for (const auto& e : fs::directory_iterator(scenario.parent_path(), ec)) {
-            const auto s = e.path().stem().string();
-            if (s.rfind(stem.substr(0, pos) + "_sc", 0) == 0 && e.path().extension() == scenario.extension())
-                present.insert(s.substr(pos + 1));
-        }
         std::string have;
-        for (const auto& s : present) have += (have.empty() ? "" : ", ") + s;
+        for (const auto& c : configurations)
+            if (fs::exists(scenario.parent_path() / (base + "_" + c + scenario.extension().string())))
+                have += (have.empty() ? "" : ", ") + c;
         throw error("--sc " + sc + ": there is no " + p.string() + " beside " + scenario.filename().string() +
-                    " (SCs present: " + (have.empty() ? "none" : have) + ")");
+                    " (configurations present: " + (have.empty() ? "none" : have) + ")");
     }
     return p;
 }
@@ -670,7 +673,7 @@ CLI::App* add_sweep_command(CLI::App& app, sweep_args& a)
     s->add_option("--stop", a.stop, "Stop time in seconds for every run");
     s->add_option("--step", a.step, "Base step for every run, e.g. 2ms");
     s->add_option("--param", a.params, "Start value component.variable=value for every run (repeatable)");
-    s->add_option("-j,--jobs", a.jobs, "Runs at a time")->check(CLI::PositiveNumber);
+    s->add_option("-j,--jobs", a.jobs, "Runs at a time")->check(whole_at_least(1));
     s->add_option("--out", a.out, "Sweep directory (default: results/sweep-<scenario>)");
     s->add_option("--emit-jobs", a.emit_jobs, "Write the runs as a job list for GNU parallel (one shell command a line) "
                                               "instead of running them");

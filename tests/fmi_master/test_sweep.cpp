@@ -228,14 +228,31 @@ TEST(Sweep, ShortcutsSetTheirParametersOnTheSiblingScenarios)
         EXPECT_NE(r.output.find(s), std::string::npos) << s << "\n" << r.output;
 }
 
+TEST(Sweep, ScNamesTheModelInTheLoopAndTheScLetters)
+{
+    // --sc adas is the model-in-the-loop sibling (country_adas.ssd), not "country_scadas.ssd"; a letter names an SC.
+    const std::string country = std::string(ADAS_TEST_SOURCE_DIR) + "/scenarios/country_scd.ssd";
+    temp_dir d;
+    auto r = run_command(cosim() + " sweep " + country + " --sc adas,b,scd --dry-run --out " + (d / "out").string());
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_NE(r.output.find("3 runs"), std::string::npos) << r.output;
+    for (const char* s : {"/scenarios/country_adas.ssd --out", "/scenarios/country_scb.ssd --out", "/scenarios/country_scd.ssd --out"})
+        EXPECT_NE(r.output.find(s), std::string::npos) << s << "\n" << r.output;
+    EXPECT_EQ(r.output.find("scadas"), std::string::npos) << r.output;
+    // From the model-in-the-loop scenario the SC siblings are found too.
+    r = run_command(cosim() + " sweep " + std::string(ADAS_TEST_SOURCE_DIR) + "/scenarios/country_adas.ssd --sc sca --dry-run");
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_NE(r.output.find("/scenarios/country_sca.ssd --out"), std::string::npos) << r.output;
+}
+
 TEST(Sweep, ShortcutsGiveClearErrors)
 {
     temp_dir d;
     const auto chain = write_chain(d).string();
     const std::string city = std::string(ADAS_TEST_SOURCE_DIR) + "/scenarios/city_scd.ssd";
     const std::vector<std::pair<std::string, std::string>> cases{
-        {city + " --sc sca,scx", "city_scx.ssd"},
-        {chain + " --sc sca", "_sc<x>"},
+        {city + " --sc sca,scx", "--sc scx: not a system configuration (use adas, sca, scb, scc or scd)"},
+        {chain + " --sc sca", "_<sc>.ssd"},
         {chain + " --quantum 1ms", "'vp'"},
         {chain + " --seeds 1,2", "traffic.seed"},
         {chain + " --weather rain", "'vehicle'"},
