@@ -61,7 +61,7 @@ drive_log parse_drive_log(const std::string& text, const std::string& file)
         std::string raw = text.substr(pos, complete ? nl - pos : std::string::npos);
         pos = complete ? nl + 1 : text.size();
         if (!raw.empty() && raw.back() == '\r') raw.pop_back();
-        auto fail = [&](const std::string& msg) { throw error(at_location(file, line, msg)); };
+        auto fail = [&](const std::string& msg) { throw error(at_location(file, line, printable(msg))); };
         if (!raw.empty() && raw[0] == '#') {
             if (!log.rows.empty()) fail("header line after the first row");
             const auto w = split(raw.substr(1));

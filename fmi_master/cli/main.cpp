@@ -2,6 +2,8 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdlib>
 #include <cstdio>
@@ -21,8 +23,9 @@
 #include "adas/ssp/system_structure.h"
 #include "live.h"
 #include "progress_bar.h"
-#include "sweep.h"
 #include "report.h"
+#include "sweep.h"
+#include "validators.h"
 
 namespace fs = std::filesystem;
 
@@ -45,6 +48,7 @@ struct run_args {
     double speed = 1.0;
     bool fmu_log = false;
     bool quiet = false;
+    double progress_period = 5; ///< --progress: seconds between progress lines when stderr is not a terminal
     unsigned decimation = 1;
     std::string replay;       ///< drive log to replay (driver component in replay mode)
     std::string record_drive; ///< drive log to record (driver component in record mode)
@@ -85,7 +89,14 @@ int run_command(run_args& a)
     adas::master::execution_options opt;
     opt.algorithm = a.algorithm;
     opt.threads = a.threads;
-    if (!a.step.empty()) opt.base_step = adas::parse_duration(a.step);
+    if (!a.step.empty()) {
+        try {
+            opt.base_step = adas::parse_duration(a.step);
+        } catch (const adas::error& e) {
+            throw adas::error(std::string("--step: ") + e.what());
+        }
+        if (opt.base_step->count() <= 0) throw adas::error("--step " + a.step + ": the base step must be at least 1 ns");
+    }
     opt.stop_time = a.stop;
     // --replay / --record-drive first, so that an explicit --param still wins.
     if (!a.replay.empty() && !a.record_drive.empty())
@@ -109,21 +120,19 @@ int run_command(run_args& a)
     adas::master::csv_recorder csv(out / "results.csv", a.decimation);
     adas::master::run_summary summary(out / "summary.json");
     adas::master::realtime_pacer pacer(a.speed);
-    adas::cli::progress_bar progress;
+    const bool terminal = isatty(STDERR_FILENO);
+    adas::cli::progress_bar progress(terminal, std::chrono::milliseconds{std::llround(a.progress_period * 1e3)});
     std::vector<adas::master::observer*> observers{&csv};
     std::unique_ptr<adas::cli::live_session> live;
     if (a.live.enabled()) live = std::make_unique<adas::cli::live_session>(a.live, system, opt.parameters, ex, pacer, &g_cancel);
     if (live) observers.push_back(live->observer()); // before the pacer: a pause holds the run before pacing
     if (a.realtime || live) observers.push_back(&pacer);
-    if (!a.quiet && isatty(STDERR_FILENO)) observers.push_back(&progress);
+    if (!a.quiet && (terminal || a.progress_period > 0)) observers.push_back(&progress);
     if (a.realtime || live) summary.track(pacer);
     observers.push_back(&summary);
 
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
-    // A file size limit (ulimit -f) reached while recording must be a write error (EFBIG), reported and cleaned
-    // up like a full disk, not SIGXFSZ killing the master with its tools still running (docs/failure.md).
-    std::signal(SIGXFSZ, SIG_IGN);
     adas::master::run_to_end(ex, observers, &g_cancel);
     if (live) live->linger(&g_cancel);
     if (!a.quiet)
@@ -179,6 +188,10 @@ int inspect_command(const std::string& path)
 
 int main(int argc, char** argv)
 {
+    // A file size limit (ulimit -f) must be a write error (EFBIG), reported and cleaned up like a full disk, not
+    // SIGXFSZ killing the master with its tools still running (docs/failure.md); from the first write on (the CSV
+    // header is written before the run starts).
+    std::signal(SIGXFSZ, SIG_IGN);
     CLI::App app{"adas-cosim — FMI 2.0 co-simulation master for virtual ADAS prototyping"};
     app.require_subcommand(1);
 
@@ -196,13 +209,16 @@ int main(int argc, char** argv)
     run->add_option("--threads", ra.threads, "Worker threads for Jacobi (0 = one per core)");
     run->add_option("--algorithm", ra.algorithm, "Master algorithm")->check(CLI::IsMember({"jacobi", "gauss-seidel"}));
     run->add_flag("--realtime", ra.realtime, "Pace the run to wall-clock time and count overruns");
-    run->add_option("--speed", ra.speed, "With --realtime: simulated seconds per wall second")->check(CLI::PositiveNumber);
-    run->add_option("--decimate", ra.decimation, "Write every Nth base step to the CSV")->check(CLI::PositiveNumber);
+    run->add_option("--speed", ra.speed, "With --realtime: simulated seconds per wall second")->check(adas::cli::positive());
+    run->add_option("--decimate", ra.decimation, "Write every Nth base step to the CSV")->check(adas::cli::whole_at_least(1));
     run->add_option("--replay", ra.replay, "Replay a drive log: the driver component (mode + drive_log parameters) "
                     "reproduces the recorded outputs step by step")->check(CLI::ExistingFile);
     run->add_option("--record-drive", ra.record_drive, "Record the driver component's outputs at every step into a drive log");
     run->add_flag("--fmu-log", ra.fmu_log, "Turn on the FMUs' debug logging (loggingOn)");
     run->add_flag("-q,--quiet", ra.quiet, "No progress bar or final line");
+    run->add_option("--progress", ra.progress_period,
+                    "Seconds between progress lines when stderr is not a terminal (default 5; 0: none)")
+        ->check(CLI::Range(0.0, 86400.0));
     adas::cli::add_live_options(run, ra.live);
 
     std::string fmu_path;

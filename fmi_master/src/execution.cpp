@@ -66,21 +66,42 @@ std::string variable_list(const fmi::model_description& md)
 
 using typed_value = scalar_value;
 
-/// Parses `text` for a variable of type `type`; throws adas::error(where + ...) when it does not fit.
-typed_value parse_value(const std::string& where, var_type type, const std::string& text)
+/// Parses `text` as a start value of `var`; throws adas::error(where + ...) when it does not fit its type or its
+/// min/max. A Real must be finite unless the FMU's own start value for it is not (then it declares that it
+/// takes ±inf or NaN): "1e999" would otherwise run to the end with inf in the results and status ok.
+typed_value parse_value(const std::string& where, const fmi::scalar_variable& var, const std::string& text)
 {
     typed_value v;
     const char* b = text.c_str();
     char* e = nullptr;
-    switch (fmi::transport_type(type)) {
-    case var_type::real:
+    auto check_bounds = [&](double x) {
+        auto bound = [](double y) {
+            char buf[32];
+            return std::string(buf, std::to_chars(buf, buf + sizeof buf, y).ptr); // shortest exact form
+        };
+        if (var.min && x < *var.min)
+            throw error(where + ": " + text + " is below the variable's min " + bound(*var.min) + " (its range is [" +
+                        bound(*var.min) + ", " + (var.max ? bound(*var.max) : "inf") + "])");
+        if (var.max && x > *var.max)
+            throw error(where + ": " + text + " is above the variable's max " + bound(*var.max) + " (its range is [" +
+                        (var.min ? bound(*var.min) : "-inf") + ", " + bound(*var.max) + "])");
+    };
+    switch (fmi::transport_type(var.type)) {
+    case var_type::real: {
         v.real = std::strtod(b, &e);
         if (e == b || *e != '\0') throw error(where + ": '" + text + "' is not a Real number");
+        const bool fmu_allows = var.start && !std::isfinite(std::strtod(var.start->c_str(), nullptr));
+        if (!std::isfinite(v.real) && !fmu_allows)
+            throw error(where + ": '" + text + "' is " + (std::isnan(v.real) ? "not a number" : "beyond the range of a double") +
+                        "; give a finite value");
+        if (std::isfinite(v.real)) check_bounds(v.real);
         break;
+    }
     case var_type::integer: {
         long n = std::strtol(b, &e, 10);
         if (e == b || *e != '\0' || n < INT32_MIN || n > INT32_MAX)
             throw error(where + ": '" + text + "' is not an Integer");
+        check_bounds(static_cast<double>(n));
         v.integer = static_cast<int>(n);
         break;
     }
@@ -161,7 +182,9 @@ void execution::terminate_quietly() noexcept
     terminated_ = true;
     for (auto& s : sys_.slaves) {
         try {
-            s.fmu->terminate();
+            // Only instances that finished initialising: fmi2Terminate on one still in initialisation mode (the
+            // run failed there) is illegal, and the FMU's complaint would hide the real error.
+            if (s.fmu->can_terminate()) s.fmu->terminate();
         } catch (...) { // the run's own error has been reported; freeing must go on
         }
     }
@@ -402,7 +425,7 @@ void execution::resolve_start_values(const ssp::system_structure& system)
         if (declared && fmi::transport_type(*declared) != fmi::transport_type(v->type))
             throw error(where + ": " + s.name + "." + var + " is " + std::string(fmi::to_string(v->type)) +
                         ", the value is given as " + std::string(fmi::to_string(*declared)));
-        start_values_.push_back({si, v, parse_value(where + ": " + s.name + "." + var, v->type, text)});
+        start_values_.push_back({si, v, parse_value(where + ": " + s.name + "." + var, *v, text)});
     };
     for (std::size_t si = 0; si < system.components.size(); ++si)
         for (const auto& p : system.components[si].parameters)

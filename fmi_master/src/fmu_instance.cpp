@@ -192,7 +192,7 @@ fmu_instance::~fmu_instance()
         // Statuses are ignored: a destructor cannot report them and the FMU has logged what went wrong.
         if (pending_ && step_done_.load(std::memory_order_acquire) == 0) {
             fn.cancel_step(component_);
-        } else if (running_ && !terminated_ && !failed_) {
+        } else if (can_terminate()) {
             fn.terminate(component_);
         }
         fn.free_instance(component_);

@@ -182,6 +182,7 @@ private:
     std::string_view xml_;
     line_index lines_;
     std::string source_;
+    std::map<std::string, pugi::xml_node, std::less<>> simple_types_; ///< TypeDefinitions: name → its type element
 };
 
 bool parser::flag(pugi::xml_node n, const char* attr)
@@ -274,6 +275,8 @@ model_description parser::run()
 
 void parser::parse_variables(pugi::xml_node root, model_description& md)
 {
+    for (pugi::xml_node st : root.child("TypeDefinitions").children("SimpleType"))
+        simple_types_[st.attribute("name").value()] = st.first_child();
     pugi::xml_node mv = root.child("ModelVariables");
     if (!mv) return; // an FMU without variables is odd but legal
     std::map<std::string, int, std::less<>> names; // name → line of its first declaration
@@ -364,6 +367,18 @@ scalar_variable parser::parse_variable(pugi::xml_node sv, std::size_t index)
                        "<Enumeration/>)");
     if (pugi::xml_attribute a = type_node.attribute("start")) v.start = a.value();
     v.unit = type_node.attribute("unit").value();
+    if (v.type == var_type::real || v.type == var_type::integer || v.type == var_type::enumeration)
+        for (auto [name, bound] : {std::pair{"min", &v.min}, std::pair{"max", &v.max}}) {
+            // The variable's own bound, else its declaredType's (FMI 2.0: attributes default to the type's).
+            pugi::xml_node from = type_node;
+            pugi::xml_attribute a = type_node.attribute(name);
+            if (!a)
+                if (const auto t = simple_types_.find(type_node.attribute("declaredType").value()); t != simple_types_.end())
+                    a = (from = t->second).attribute(name);
+            if (!a) continue;
+            *bound = to_double(a.value());
+            if (!*bound) fail(from, var + ": " + name + "=" + in_quotes(a.value()) + " is not a number");
+        }
 
     const std::string combo_plain = "causality=\"" + std::string(to_string(v.causality_)) +
                                     "\" with variability=\"" + std::string(to_string(v.variability_)) + "\"";

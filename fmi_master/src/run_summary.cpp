@@ -57,8 +57,11 @@ void run_summary::finished(const execution& ex, const std::string& error)
     }
     j["final_values"] = last;
     if (pacer_) j["realtime_overruns"] = pacer_->overruns();
+    // Serialised before the file is opened, and with invalid UTF-8 replaced: an error message quoting a binary
+    // byte of some input must not cost the summary itself (docs/failure.md: a summary on every exit).
+    const std::string text = j.dump(2, ' ', false, json::error_handler_t::replace) + '\n';
     std::ofstream out(file_);
-    out << j.dump(2) << '\n';
+    out << text;
     out.close();
     if (!out) {
         std::string what = "cannot write the run summary " + file_.string() + " (is the disk full, or is it a directory?)";

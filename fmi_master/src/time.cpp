@@ -23,7 +23,14 @@ sim_duration parse_duration(const std::string& text)
     else if (unit == "us") scale = 1e-6;
     else if (unit == "ns") scale = 1e-9;
     else throw error("invalid duration '" + text + "': unknown unit '" + unit + "' (use s, ms, us or ns)");
-    return from_seconds(value * scale);
+    const double seconds = value * scale;
+    // Simulated time counts whole nanoseconds in an int64 (≈ 292 years).
+    if (seconds > 9.2e9)
+        throw error("invalid duration '" + text + "': longer than simulated time can count (at most 9.2e9 s, ≈ 292 years)");
+    const sim_duration d = from_seconds(seconds);
+    if (d.count() == 0 && seconds > 0)
+        throw error("invalid duration '" + text + "': shorter than 1 ns, the resolution of simulated time");
+    return d;
 }
 
 } // namespace adas

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "adas/driver/driver_model.h"
 #include "support/process.h"
 #include "support/temp_dir.h"
@@ -262,6 +264,26 @@ TEST(DriverFmu, CorruptRowIsAnErrorNamingIt)
     EXPECT_NE(r.output.find("drive.log:57: row 50: throttle 'abc' is not a finite number"), std::string::npos) << r.output;
 }
 
+TEST(DriverFmu, BinaryByteInTheLogIsShownEscapedAndTheSummaryIsWritten)
+{
+    // A 0xFF byte (not UTF-8) in a row: the error quotes it as \xFF, and summary.json, which carries the error
+    // as JSON text, is still written (it was left at 0 bytes when the JSON writer refused the raw byte).
+    temp_dir dir;
+    auto log = lines(record_driver_only(dir));
+    const std::size_t line = 6 + 40; // row 40
+    log[line].replace(log[line].find(' ') + 1, 1, "\xFF");
+    std::string text;
+    for (const auto& l : log) text += l + "\n";
+    spit(dir / "drive.log", text);
+    const auto r = run(driver_only(dir), dir, "rep", "--replay " + (dir / "drive.log").string());
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("drive.log:47: row 40: throttle '\\xFF"), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find("json.exception"), std::string::npos) << r.output;
+    const auto summary = nlohmann::json::parse(slurp(dir / "rep" / "summary.json"));
+    EXPECT_EQ(summary["status"], "error");
+    EXPECT_NE(summary["error"].get<std::string>().find("row 40: throttle '\\xFF"), std::string::npos) << summary.dump();
+}
+
 TEST(DriverFmu, TruncatedLogStopsTheReplayNamingTheRow)
 {
     temp_dir dir;
@@ -327,6 +349,22 @@ TEST(DriverFmu, RecordWithoutALogAndABadManoeuvreFileAreErrors)
     r = run(driver_only(dir), dir, "c", "--param driver.manoeuvres=" + (dir / "m.txt").string());
     EXPECT_EQ(r.exit_code, 1) << r.output;
     EXPECT_NE(r.output.find("m.txt:2: unknown action 'wave'"), std::string::npos) << r.output;
+}
+
+TEST(DriverFmu, AFailedInitialisationShowsItsCauseFirstAndNoTerminateComplaint)
+{
+    // driver1's bad manoeuvre file fails the initialisation while driver is in initialisation mode: driver must
+    // only be freed (fmi2Terminate is illegal there and the driver would log "not allowed in this state").
+    temp_dir dir;
+    spit(dir / "m.txt", "t=1 lka_mode 2\nt=2 wave\n");
+    const auto r = run(driver_only(dir, 0.0, 2), dir, "o", "--param driver1.manoeuvres=" + (dir / "m.txt").string());
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_EQ(r.output.find("not allowed in this state"), std::string::npos) << r.output;
+    const auto first_error = r.output.find("rror");
+    ASSERT_NE(first_error, std::string::npos) << r.output;
+    EXPECT_NE(r.output.substr(first_error, r.output.find('\n', first_error) - first_error).find("m.txt:2: unknown action 'wave'"),
+              std::string::npos)
+        << r.output;
 }
 
 #ifdef ADAS_DRIVER_TEST_CITY

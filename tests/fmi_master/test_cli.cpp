@@ -148,6 +148,18 @@ TEST(Cli, ASummaryThatCannotBeWrittenFailsTheRunAndKeepsTheResults)
     EXPECT_NE(r.output.find("fmi2DoStep"), std::string::npos) << r.output;
 }
 
+TEST(Cli, AFileSizeLimitFromTheFirstWriteIsAnErrorNotSigxfsz)
+{
+    // ulimit -f 0: not even the unpacked FMU fits. The master used to die of SIGXFSZ there (it ignored the
+    // signal only once the run had started); now the write error names the file.
+    temp_dir d;
+    const auto ssd = clock_system(d, 0.1);
+    auto r = run_command("sh -c 'ulimit -f 0; exec " + cosim() + " run " + ssd.string() + " --out " + (d / "out").string() + " -q'");
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("cannot write"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("(File too large)"), std::string::npos) << r.output;
+}
+
 TEST(Cli, BadInputsGiveClearErrors)
 {
     temp_dir d;
@@ -170,6 +182,71 @@ TEST(Cli, BadInputsGiveClearErrors)
         EXPECT_EQ(r.exit_code, 1);
         EXPECT_NE(r.output.find("g.k"), std::string::npos) << r.output;
     }
+}
+
+TEST(Cli, StartValuesMustBeFiniteAndWithinTheirRange)
+{
+    // --param gain.k=1e999 used to run to the end with inf in the results and status ok.
+    temp_dir d;
+    ssd_builder b;
+    b.component("g", "gain").component("q", "dahlquist");
+    const auto ssd = b.write(d, "g.ssd");
+    const std::vector<std::pair<std::string, std::string>> cases{
+        {"g.k=1e999", "--param 'g.k=1e999': g.k: '1e999' is beyond the range of a double; give a finite value"},
+        {"g.k=-inf", "'-inf' is beyond the range of a double"},
+        {"g.k=nan", "'nan' is not a number; give a finite value"},
+        // dahlquist's k has declaredType DecayRate, whose min is 0.
+        {"q.k=-0.5", "--param 'q.k=-0.5': q.k: -0.5 is below the variable's min 0 (its range is [0, inf])"},
+    };
+    for (const auto& [param, message] : cases) {
+        auto r = run_command(cosim() + " run " + ssd.string() + " --param " + param + " --out " + (d / "o").string() + " -q");
+        EXPECT_EQ(r.exit_code, 1) << param << "\n" << r.output;
+        EXPECT_NE(r.output.find(message), std::string::npos) << param << "\n" << r.output;
+    }
+    auto ok = run_command(cosim() + " run " + ssd.string() + " --param g.k=1e300 --param q.k=0 --out " + (d / "o").string() + " -q");
+    EXPECT_EQ(ok.exit_code, 0) << ok.output;
+}
+
+TEST(Cli, NumericOptionsSayWhatToWrite)
+{
+    temp_dir d;
+    const auto ssd = clock_system(d, 0.1);
+    const std::string run = cosim() + " run " + ssd.string() + " --out " + (d / "o").string() + " -q ";
+    auto r = run_command(run + "--decimate 0");
+    EXPECT_NE(r.exit_code, 0);
+    EXPECT_NE(r.output.find("'0' is not a whole number >= 1"), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find("1.79769"), std::string::npos) << r.output; // CLI11's range of a double
+    r = run_command(run + "--speed 0 --realtime");
+    EXPECT_NE(r.output.find("'0' is not a number greater than 0"), std::string::npos) << r.output;
+    r = run_command(run + "--step 1e-12");
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("--step: invalid duration '1e-12': shorter than 1 ns, the resolution of simulated time"),
+              std::string::npos)
+        << r.output;
+    r = run_command(run + "--step 0");
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("--step 0: the base step must be at least 1 ns"), std::string::npos) << r.output;
+    r = run_command(run + "--step 1e12");
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("longer than simulated time can count"), std::string::npos) << r.output;
+}
+
+TEST(Cli, ProgressLinesWhenStderrIsNotATerminal)
+{
+    // A log file (here a pipe) gets a plain progress line every --progress seconds instead of silence; the run is
+    // paced to take about a second of wall time so that lines are due.
+    temp_dir d;
+    const auto ssd = clock_system(d, 2.0);
+    auto r = run_command(cosim() + " run " + ssd.string() + " --out " + (d / "o").string() +
+                         " --realtime --speed 2 --progress 0.2");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_NE(r.output.find("adas-cosim: t="), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("/2.000 s ("), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("real-time factor"), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find('\r'), std::string::npos) << "no terminal bar redraws in a log";
+    auto quiet = run_command(cosim() + " run " + ssd.string() + " --out " + (d / "o").string() + " --progress 0");
+    ASSERT_EQ(quiet.exit_code, 0) << quiet.output;
+    EXPECT_EQ(quiet.output.find("adas-cosim: t="), std::string::npos) << quiet.output;
 }
 
 TEST(Cli, StepMultipleOverridesTheSsdAndNamesBadComponents)

@@ -112,6 +112,23 @@ TEST(PlatformConfig, ErrorsNameFileLineAndPath)
     EXPECT_NE(error_of(R"({"vecus": [{"firmware": "a", "name": "ecu 0"}]})").find("not a valid vECU name"), std::string::npos);
 }
 
+TEST(PlatformConfig, AnOverlappingRomNamesTheFileLineAndWhatItCovers)
+{
+    // Found by the bus only once the vECU was built, without the file; now at load, with the line of "rom".
+    EXPECT_EQ(error_of("{\n  \"vecus\": [\n    {\"firmware\": \"a.elf\",\n     \"rom\": {\"base\": \"0x00800000\", \"size\": \"64KiB\"}}\n  ]\n}"),
+              "/cfg/platform.json:4: vecus[0].rom: the ROM [0x00800000, 0x00810000) overlaps the RAM [0x00000000, 0x01000000) "
+              "(ram_size): put it above the RAM or make the RAM smaller");
+    EXPECT_NE(error_of(R"({"vecus": [{"firmware": "a", "rom": {"base": "0x101E0000", "size": "0x4000"}}]})")
+                  .find("vecus[0].rom: the ROM [0x101e0000, 0x101e4000) overlaps the timer01 registers [0x101e2000, 0x101e3000)"),
+              std::string::npos)
+        << error_of(R"({"vecus": [{"firmware": "a", "rom": {"base": "0x101E0000", "size": "0x4000"}}]})");
+    EXPECT_NE(error_of(R"({"vecus": [{"firmware": "a", "rom": {"base": "0xFFFF0000", "size": "128KiB"}}]})")
+                  .find("beyond the 32-bit address space"),
+              std::string::npos);
+    // A smaller RAM frees the room.
+    EXPECT_EQ(error_of(R"({"vecus": [{"firmware": "a", "ram_size": "8MiB", "rom": {"base": "0x00800000", "size": "64KiB"}}]})"), "");
+}
+
 TEST(PlatformConfig, SizesAndFiles)
 {
     EXPECT_EQ(parse_size("4096"), 4096u);

@@ -209,6 +209,21 @@ TEST_F(VpFaults, AnOutputFileThatCannotBeWrittenStopsVpRunNamingIt)
     EXPECT_NE(r.output.find("CAN bus can0: writing the trace file /dev/full failed"), std::string::npos) << r.output;
 }
 
+TEST_F(VpFaults, AFileSizeLimitIsAWriteErrorNotSigxfsz)
+{
+    // ulimit -f 0: the UART console (stdout, a file here) cannot take a byte. vp-run used to die of SIGXFSZ or to
+    // exit 0 with the output lost; now it says what failed (stderr is a pipe, which the limit does not cover).
+    adas::vp::test::temp_dir d;
+    auto r = run_command("sh -c 'ulimit -f 0; exec " + vp_run() + " -q --time 10ms " + fw("hello") + " > " +
+                         (d / "console.txt").string() + "'");
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("writing the UART console output (standard output) failed"), std::string::npos) << r.output;
+    r = run_command("sh -c 'ulimit -f 0; exec " + vp_run() + " -q --time 10ms --stats-json " + (d / "s.json").string() +
+                    " " + fw("hello") + " > /dev/null'");
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("cannot write the statistics file " + (d / "s.json").string()), std::string::npos) << r.output;
+}
+
 TEST_F(VpFaults, ACanTraceThatCannotBeWrittenStopsTheCoSimulationWithCompleteRows)
 {
     adas::vp::test::temp_dir d;

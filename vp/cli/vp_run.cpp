@@ -6,7 +6,9 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
 #include <csignal>
+#include <cstring>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -44,6 +46,9 @@ const char* state_name(adas::vp::vecu_state s)
 
 int main(int argc, char** argv)
 {
+    // Output past a file size limit (ulimit -f) must be a write error that names the file, not SIGXFSZ: from the
+    // first write on, the statistics and the UART console included.
+    std::signal(SIGXFSZ, SIG_IGN);
     CLI::App app{"vp-run — run ARM firmware on the SystemC/TLM virtual platform of Cortex-A15 vECUs"};
     std::string input, time_text, quantum_text, strategy, stats_json, can_trace;
     unsigned threads = 0;
@@ -105,10 +110,12 @@ int main(int argc, char** argv)
         g_platform = &p;
         std::signal(SIGINT, on_signal);
         std::signal(SIGTERM, on_signal);
-        // Output files past a file size limit (ulimit -f): a write error that names the file, not SIGXFSZ.
-        std::signal(SIGXFSZ, SIG_IGN);
         p.run(limit);
         p.finish();
+        // The UART consoles write to stdout: lost output is an error, as it is for a UART file.
+        if (std::fflush(stdout) != 0 || std::ferror(stdout))
+            throw adas::error(std::string("writing the UART console output (standard output) failed: ") +
+                              std::strerror(errno) + " (is the disk full, or the file over a size limit?)");
         g_platform = nullptr;
 
         // Statistics.
@@ -185,8 +192,9 @@ int main(int argc, char** argv)
         }
         if (!stats_json.empty()) {
             std::ofstream f(stats_json);
-            if (!f) throw adas::error("cannot write " + stats_json);
             f << js.dump(2) << "\n";
+            f.close();
+            if (!f) throw adas::error("cannot write the statistics file " + stats_json + " (is the disk full, or the file over a size limit?)");
         }
         if (g_interrupted.load()) return 130;
         if (fault) return 1;

@@ -12,6 +12,7 @@
 
 #include "adas/core/error.h"
 #include "adas/core/line_index.h"
+#include "adas/vp/memory_map.h"
 #include "adas/vp/sync_strategy.h"
 
 namespace adas::vp {
@@ -200,6 +201,17 @@ vecu_config parse_vecu(const reader& r, const json& j, const std::string& ptr, u
         r.only_keys(rom, rp, {"base", "size"});
         rom_config rc{r.size(rom["base"], rp + "/base"), r.size(rom["size"], rp + "/size")};
         if (rc.base % 4096 || rc.size % 4096 || rc.size == 0) r.fail(rp, "base and size must be multiples of 4 KiB");
+        // Checked here, where the file and line are known (the bus would only name the vECU and the ranges).
+        const auto range = [](std::uint64_t b, std::uint64_t n) { return "[" + hex(b) + ", " + hex(b + n) + ")"; };
+        const std::string rom_range = "the ROM " + range(rc.base, rc.size);
+        if (rc.base + rc.size > (std::uint64_t{1} << 32)) r.fail(rp, rom_range + " ends beyond the 32-bit address space");
+        if (rc.base < memory_map::ram_base + v.ram_size)
+            r.fail(rp, rom_range + " overlaps the RAM " + range(memory_map::ram_base, v.ram_size) +
+                           " (ram_size): put it above the RAM or make the RAM smaller");
+        for (const auto& w : memory_map::peripherals)
+            if (rc.base < w.base + memory_map::peripheral_size && w.base < rc.base + rc.size)
+                r.fail(rp, rom_range + " overlaps the " + w.name + " registers " + range(w.base, memory_map::peripheral_size) +
+                               " (docs/vp-memory-map.md): choose a base outside 0x10000000-0x101FFFFF");
         v.rom = rc;
     }
     if (j.contains("uart")) {

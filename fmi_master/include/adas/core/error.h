@@ -1,7 +1,9 @@
 #pragma once
 /// Errors of the whole product: one exception type whose message says what, where and what to do.
+#include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace adas {
 
@@ -13,5 +15,12 @@ public:
 
 /// Builds "file:line: message" (line omitted when 0), the form every parser of ours reports.
 std::string at_location(const std::string& file, int line, const std::string& message);
+
+/// `text` safe to quote in a message, a log or JSON: control characters and bytes that are not valid UTF-8
+/// become `\xNN`, so that a binary byte in a user's file is shown instead of breaking what reports it.
+std::string printable(std::string_view text);
+
+/// An address or register value for messages: "0x" and at least `digits` hex digits (0x10000000).
+std::string hex(std::uint64_t value, int digits = 8);
 
 } // namespace adas

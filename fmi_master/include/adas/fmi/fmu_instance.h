@@ -77,6 +77,9 @@ public:
     bool step_finished() const noexcept { return step_done_.load(std::memory_order_acquire) != 0; }
 
     void terminate();
+    /// True when fmi2Terminate is legal and due: initialised, not terminated, no failed call. After a failed
+    /// initialisation it is false: FMI 2.0 then allows only fmi2Reset or fmi2FreeInstance.
+    bool can_terminate() const noexcept { return running_ && !terminated_ && !failed_; }
     void reset();
 
     /// FMU state (only when canGetAndSetFMUstate); throws adas::error otherwise.

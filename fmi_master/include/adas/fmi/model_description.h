@@ -40,6 +40,7 @@ struct scalar_variable {
     initial_kind initial = initial_kind::unset;
     std::optional<std::string> start;           ///< as written in the XML (Boolean "true"/"false"/"1"/"0")
     std::string unit;
+    std::optional<double> min, max; ///< Real, Integer and Enumeration bounds, where given
     std::string description;
     int line = 0; ///< line in modelDescription.xml
 };

@@ -16,6 +16,15 @@ inline constexpr std::uint64_t timer23_base = 0x101E'3000;  ///< SP804 dual time
 inline constexpr std::uint64_t uart0_base = 0x101F'1000;    ///< PL011 UART0
 inline constexpr std::uint64_t peripheral_size = 0x1000;    ///< every peripheral decodes one 4 KiB page
 
+/// A peripheral's window, for checks made before the vECU exists (a platform file's ROM must not cover one).
+struct peripheral_window {
+    const char* name;
+    std::uint64_t base;
+};
+inline constexpr peripheral_window peripherals[] = {{"sysctrl", sysctrl_base}, {"can0", can0_base},
+                                                    {"vic", vic_base},         {"timer01", timer01_base},
+                                                    {"timer23", timer23_base}, {"uart0", uart0_base}};
+
 /// VIC interrupt sources (Versatile PB numbering).
 inline constexpr unsigned irq_timer01 = 4;
 inline constexpr unsigned irq_timer23 = 5;
