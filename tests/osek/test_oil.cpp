@@ -111,9 +111,9 @@ TEST(OilGenerate, WritesIdsTablesAndNames)
     // Low: level 0, runs at the top level 2 (non-preemptive), 3 activations, basic, resources RES_SCHEDULER|Bus,
     // autostart in mode 1 (Diag). Bus's ceiling is High's level 2.
     for (const char* s : {"{OSEK_TASK_Low, 0, 2, 3, 0, stack_Low, 1024, 0x3u, 0x2u}", "{OSEK_TASK_High, 2, 2, 1, 1, stack_High, 250,",
-                          "static uint32_t stack_High[250]", "    {2}, /* Bus */", "{0, OSEK_ACTION_SETEVENT, 1, 0x2u, NULL, 0x1u, 3, 4, 0}",
-                          "OSEK_ACTION_CALLBACK, 0, 0x0u, OSEK_ALARMCB_on_cb", "{1, 20, 0, -1, OSEK_ISR_Fast, vector_Fast}",
-                          "{2, 5, 2, 0, NULL, vector_Sys}", "static void vector_Rx(void) { osek_isr2_run(1); }",
+                          "static uint32_t stack_High[250]", "    {2, -1, 0x0u}, /* Bus */", "{0, OSEK_ACTION_SETEVENT, 1, 0x2u, NULL, 0x1u, 3, 4, 0}",
+                          "OSEK_ACTION_CALLBACK, 0, 0x0u, OSEK_ALARMCB_on_cb", "{1, 20, 0, -1, 2, 0x0u, OSEK_ISR_Fast, vector_Fast}",
+                          "{2, 5, 2, 0, 0, 0x0u, NULL, vector_Sys}", "static void vector_Rx(void) { osek_isr2_run(1); }",
                           "static uint8_t queue_slots[3][5];", "ErrorHook, NULL, NULL, NULL, NULL"})
         EXPECT_NE(g.source.find(s), std::string::npos) << s << "\n" << g.source;
     // Category-2 sources for SuspendOSInterrupts: 24 (Rx) and 5 (the counter), not 20 (category 1).
@@ -139,13 +139,13 @@ TEST(OilErrors, NameTheLineAndColumn)
          "app.oil:6:27: error: TASK nobody is not declared"},
         {cpu(" EVENT e {};\n TASK t { PRIORITY = 1; };\n COUNTER c {};\n ALARM a { COUNTER = c; ACTION = SETEVENT { TASK = t; EVENT = e; }; };\n"),
          "app.oil:7:2: error: ALARM a sets EVENT e of TASK t, which does not list it"},
-        {cpu(" EVENT e {};\n TASK t { PRIORITY = 1; EVENT = e; ACTIVATION = 2; };\n"), "app.oil:5:2: error: TASK t: an extended task"},
         {cpu(" TASK t { PRIORITY = 1; };\n TASK t { PRIORITY = 2; };\n"), "app.oil:5:2: error: TASK t: the name is already used by the TASK at line 4"},
         {cpu(" COUNTER a { TIMER = 0; };\n COUNTER b { TIMER = 1; };\n"), "app.oil:5:2: error: COUNTER b: TIMER 1 shares VIC source 4"},
         {cpu(" ISR i { SOURCE = 20; };\n ISR j { SOURCE = 20; };\n"), "app.oil:5:2: error: ISR j: VIC source 20 is already taken by i"},
         {cpu(" ISR i { SOURCE = 32; };\n"), "app.oil:4:10: error: SOURCE = 32 is out of range (0 … 31)"},
         {cpu(" TASK t { PRIORITY = 1; AUTOSTART = TRUE { APPMODE = Night; }; };\n"), "app.oil:4:44: error: APPMODE Night is not declared"},
-        {cpu(" RESOURCE r { RESOURCEPROPERTY = INTERNAL; };\n"), "app.oil:4:15: error: RESOURCEPROPERTY = INTERNAL is not supported"},
+        {cpu(" RESOURCE r { RESOURCEPROPERTY = LINKED; };\n"),
+         "app.oil:4:15: error: RESOURCEPROPERTY = LINKED is not supported (allowed: STANDARD, INTERNAL)"},
         {cpu(" WIDGET w {};\n"), "app.oil:4:2: error: unknown object type WIDGET"},
         {"OIL_VERSION = \"2.5\";\n/* never closed\nCPU c {};\n", "app.oil:2:1: error: comment not closed"},
         {"OIL_VERSION = \"2.5\";\n#include <std.oil>\n", "app.oil:2:1: error: preprocessor directives"},

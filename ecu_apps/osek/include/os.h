@@ -1,6 +1,7 @@
 /* The OSEK/VDX OS 2.2.3 API of the vECU kernel (docs/osek.md). Applications include this header; the object
  * names (tasks, events, resources, alarms, application modes) come from the generated os_cfg.h, which it
- * includes. Conformance classes BCC1, BCC2, ECC1; full- and non-preemptive tasks. */
+ * includes. Conformance classes BCC1, BCC2, ECC1, ECC2; full- and non-preemptive tasks, internal resources,
+ * resources in category-2 ISRs. */
 #ifndef OSEK_OS_H
 #define OSEK_OS_H
 
@@ -81,6 +82,9 @@ typedef uint32_t ISRType;
 #define OSServiceId_StartOS ((OSServiceIdType)19)
 #define OSServiceId_ShutdownOS ((OSServiceIdType)20)
 #define OSServiceId_IncrementCounter ((OSServiceIdType)21)
+/* Ours: a category-2 ISR returned with resources occupied (E_OS_RESOURCE; the kernel freed them). Parameter:
+ * the ISR's id (its index in os_cfg-names.json). */
+#define OSServiceId_ISREnd ((OSServiceIdType)22)
 
 /* ---- object declarations ------------------------------------------------------------------------------------ */
 /* Task bodies: TASK(Name) { ... TerminateTask(); } */
@@ -121,7 +125,8 @@ void SuspendOSInterrupts(void);
 void ResumeOSInterrupts(void);
 
 /* ---- resources ---------------------------------------------------------------------------------------------- */
-/* Raises the caller to the resource's ceiling priority (OSEK priority ceiling protocol). */
+/* Raises the caller to the resource's ceiling priority (OSEK priority ceiling protocol); a resource that
+ * category-2 ISRs use also masks those ISRs and every lower one while it is occupied (tasks and ISRs). */
 StatusType GetResource(ResourceType id);
 /* Releases the most recently occupied resource (LIFO). */
 StatusType ReleaseResource(ResourceType id);
@@ -172,6 +177,7 @@ uint32_t osek_error_param(unsigned index);
 #define OSError_GetTaskID_TaskID() ((TaskRefType)osek_error_param(0))
 #define OSError_GetResource_ResID() ((ResourceType)osek_error_param(0))
 #define OSError_ReleaseResource_ResID() ((ResourceType)osek_error_param(0))
+#define OSError_ISREnd_ISRID() ((ISRType)osek_error_param(0))
 #define OSError_SetEvent_TaskID() ((TaskType)osek_error_param(0))
 #define OSError_SetEvent_Mask() ((EventMaskType)osek_error_param(1))
 #define OSError_ClearEvent_Mask() ((EventMaskType)osek_error_param(0))

@@ -21,6 +21,9 @@ static uint32_t* idle_sp;
 static uint32_t ready_bits;               /* bit l: level l's queue is not empty */
 static AppModeType app_mode;
 static volatile uint32_t isr_nest;        /* category-2 ISRs in progress */
+static int32_t cur_isr = -1;              /* the innermost category-2 ISR in progress, -1 none */
+static int8_t isr_last_res = -1;          /* its most recently occupied resource (ISRs nest, so one chain) */
+static uint32_t res_mask;                 /* VIC sources masked by occupied resources' interrupt ceilings */
 static uint32_t in_hook;                  /* a hook or alarm callback runs */
 static int started;
 static OSServiceIdType err_service;
@@ -64,6 +67,22 @@ static TaskType queue_pop(uint32_t level)
 
 static inline int top_level(void) { return ready_bits ? 31 - __builtin_clz(ready_bits) : -1; }
 
+/* The highest level with a task that can run. An extended task that was activated again while running (ECC2)
+ * and then began to wait has that activation's entry in a queue; it is set aside (`deferred`) until the current
+ * activation ends. */
+static int top_runnable(void)
+{
+    for (;;) {
+        const int top = top_level();
+        if (top < 0) return top;
+        const struct osek_queue* q = &CFG.queues[top];
+        const TaskType t = q->slots[q->head];
+        if (T(t).state != WAITING) return top;
+        queue_pop((uint32_t)top);
+        ++T(t).deferred;
+    }
+}
+
 /* ---- errors ------------------------------------------------------------------------------------------------- */
 static StatusType fail(OSServiceIdType service, StatusType status, uint32_t p0, uint32_t p1, uint32_t p2)
 {
@@ -92,7 +111,7 @@ uint32_t osek_error_param(unsigned index) { return index < 3 ? err_params[index]
 /* Runs the highest-priority ready task if it must run instead of the current one. IRQs masked, task level. */
 static void dispatch(void)
 {
-    const int top = top_level();
+    const int top = top_runnable();
     const TaskType old = running;
     uint32_t** save;
     if (old == INVALID_TASK) {
@@ -173,7 +192,8 @@ static StatusType activate(TaskType t)
         d->events_set = 0;
         d->events_wait = 0;
     }
-    queue_back(TC(t).base_prio, t);
+    if (d->state == WAITING) ++d->deferred; /* queued when the waiting activation ends */
+    else queue_back(TC(t).base_prio, t);
     trace(OSEK_TRACE_TASK_ACTIVATE, t);
     return E_OK;
 }
@@ -186,6 +206,15 @@ static void terminate_running(void)
     --d->act;
     d->state = d->act ? READY : SUSPENDED;
     d->has_ctx = 0;
+    if (d->act) {
+        /* The next activation starts with no events (ECC2); one set aside while this one waited is queued now. */
+        d->events_set = 0;
+        d->events_wait = 0;
+        if (d->deferred) {
+            --d->deferred;
+            queue_back(TC(running).base_prio, running);
+        }
+    }
 }
 
 StatusType ActivateTask(TaskType id)
@@ -257,10 +286,77 @@ StatusType GetTaskState(TaskType id, TaskStateRefType state)
 }
 
 /* ---- resources ---------------------------------------------------------------------------------------------- */
+#define VIC_INTENABLE (VIC_BASE + 0x010)
+#define VIC_INTENCLEAR (VIC_BASE + 0x014)
+
+/* The VIC sources the kernel masks: SuspendOSInterrupts' and the occupied resources' interrupt ceilings. */
+static uint32_t os_masked(void) { return (os_nest ? CFG.isr2_sources : 0u) | res_mask; }
+
+/* Brings the VIC's enables from the mask `before` to the current os_masked(). IRQs masked. */
+static void vic_update(uint32_t before)
+{
+    const uint32_t now = os_masked();
+    if (now & ~before) REG32(VIC_INTENCLEAR) = now & ~before;
+    if (before & ~now) REG32(VIC_INTENABLE) = before & ~now;
+}
+
+/* Occupies resource `id` for `owner`; masks the ISRs of its interrupt ceiling. IRQs masked. */
+static void occupy(ResourceType id, int16_t owner, int8_t* last_res)
+{
+    struct osek_resource_dyn* r = &CFG.resource_dyn[id];
+    r->owner = owner;
+    r->prev_res = *last_res;
+    *last_res = (int8_t)id;
+    r->prev_mask = res_mask;
+    if (CFG.resources[id].isr_mask & ~res_mask) {
+        const uint32_t before = os_masked();
+        res_mask |= CFG.resources[id].isr_mask;
+        vic_update(before);
+    }
+}
+
+/* Frees resource `id`, the last one in `last_res`'s chain; returns whether ISRs were unmasked. IRQs masked. */
+static int vacate(ResourceType id, int8_t* last_res)
+{
+    struct osek_resource_dyn* r = &CFG.resource_dyn[id];
+    r->owner = -1;
+    *last_res = r->prev_res;
+    if (r->prev_mask == res_mask) return 0;
+    const uint32_t before = os_masked();
+    res_mask = r->prev_mask;
+    vic_update(before);
+    return 1;
+}
+
+/* GetResource in a category-2 ISR: allowed for the resources OIL assigns to it (interrupt-level ceiling). */
+static StatusType isr_get_resource(ResourceType id)
+{
+    const uint32_t s = irq_save();
+    if (EXT && (CFG.resource_dyn[id].owner >= 0 || !(CFG.isrs[cur_isr].resources & (1u << id)))) {
+        irq_restore(s);
+        return fail(OSServiceId_GetResource, E_OS_ACCESS, id, 0, 0);
+    }
+    occupy(id, (int16_t)(OSEK_OWNER_ISR + cur_isr), &isr_last_res);
+    irq_restore(s);
+    return E_OK;
+}
+
+static StatusType isr_release_resource(ResourceType id)
+{
+    const uint32_t s = irq_save();
+    StatusType st = E_OK;
+    if (EXT && CFG.resources[id].isr_ceiling < (int)CFG.isrs[cur_isr].level) st = E_OS_ACCESS;
+    else if (CFG.resource_dyn[id].owner != OSEK_OWNER_ISR + cur_isr || isr_last_res != (int8_t)id) st = E_OS_NOFUNC;
+    else vacate(id, &isr_last_res); /* the dispatch, if any, comes at the outermost ISR's exit */
+    irq_restore(s);
+    return st == E_OK ? E_OK : fail(OSServiceId_ReleaseResource, st, id, 0, 0);
+}
+
 StatusType GetResource(ResourceType id)
 {
     if (id >= CFG.nresources) return fail(OSServiceId_GetResource, E_OS_ID, id, 0, 0);
-    if (isr_nest || running == INVALID_TASK) return fail(OSServiceId_GetResource, E_OS_CALLEVEL, id, 0, 0);
+    if (isr_nest) return isr_get_resource(id);
+    if (running == INVALID_TASK) return fail(OSServiceId_GetResource, E_OS_CALLEVEL, id, 0, 0);
     const uint32_t s = irq_save();
     struct osek_resource_dyn* r = &CFG.resource_dyn[id];
     struct osek_task_dyn* d = &T(running);
@@ -268,10 +364,8 @@ StatusType GetResource(ResourceType id)
         irq_restore(s);
         return fail(OSServiceId_GetResource, E_OS_ACCESS, id, 0, 0);
     }
-    r->owner = (int16_t)running;
     r->prev_prio = d->cur_prio;
-    r->prev_res = d->last_res;
-    d->last_res = (int8_t)id;
+    occupy(id, (int16_t)running, &d->last_res);
     if (CFG.resources[id].ceiling > d->cur_prio) d->cur_prio = CFG.resources[id].ceiling;
     irq_restore(s);
     return E_OK;
@@ -280,8 +374,9 @@ StatusType GetResource(ResourceType id)
 StatusType ReleaseResource(ResourceType id)
 {
     if (id >= CFG.nresources) return fail(OSServiceId_ReleaseResource, E_OS_ID, id, 0, 0);
-    if (isr_nest || running == INVALID_TASK) return fail(OSServiceId_ReleaseResource, E_OS_CALLEVEL, id, 0, 0);
-    const uint32_t s = irq_save();
+    if (isr_nest) return isr_release_resource(id);
+    if (running == INVALID_TASK) return fail(OSServiceId_ReleaseResource, E_OS_CALLEVEL, id, 0, 0);
+    uint32_t s = irq_save();
     struct osek_resource_dyn* r = &CFG.resource_dyn[id];
     struct osek_task_dyn* d = &T(running);
     if (EXT && CFG.resources[id].ceiling < TC(running).base_prio) {
@@ -292,9 +387,12 @@ StatusType ReleaseResource(ResourceType id)
         irq_restore(s);
         return fail(OSServiceId_ReleaseResource, E_OS_NOFUNC, id, 0, 0);
     }
-    r->owner = -1;
     d->cur_prio = r->prev_prio;
-    d->last_res = r->prev_res;
+    if (vacate(id, &d->last_res)) {
+        /* ISRs that were held back come before any task: let them in before rescheduling. */
+        irq_restore(s);
+        s = irq_save();
+    }
     reschedule();
     irq_restore(s);
     return E_OK;
@@ -509,14 +607,16 @@ StatusType CancelAlarm(AlarmType id)
 }
 
 /* ---- interrupts --------------------------------------------------------------------------------------------- */
-#define VIC_INTENABLE (VIC_BASE + 0x010)
-#define VIC_INTENCLEAR (VIC_BASE + 0x014)
 
 void osek_isr2_run(uint32_t isr)
 {
     const struct osek_isr_cfg* c = &CFG.isrs[isr];
     irq_disable();
     ++isr_nest;
+    const int32_t outer_isr = cur_isr;
+    const int8_t outer_res = isr_last_res;
+    cur_isr = (int32_t)isr;
+    isr_last_res = -1;
     trace(OSEK_TRACE_ISR_ENTER, isr);
     if (c->counter >= 0) {
         /* A counter's timer: the tick runs with IRQs masked (it touches the kernel's tables). */
@@ -526,7 +626,14 @@ void osek_isr2_run(uint32_t isr)
         irq_enable(); /* higher VIC priorities may nest */
         c->body();
         irq_disable();
+        if (isr_last_res >= 0) {
+            /* The ISR returned with resources occupied: free them (the kernel's masks must not leak). */
+            while (isr_last_res >= 0) vacate((ResourceType)isr_last_res, &isr_last_res);
+            fail(OSServiceId_ISREnd, E_OS_RESOURCE, isr, 0, 0);
+        }
     }
+    cur_isr = outer_isr;
+    isr_last_res = outer_res;
     trace(OSEK_TRACE_ISR_EXIT, isr);
     --isr_nest;
     /* IRQs stay masked: the BSP's entry ends the interrupt and calls bsp_irq_exit (the dispatch). */
@@ -557,14 +664,18 @@ void ResumeAllInterrupts(void)
 void SuspendOSInterrupts(void)
 {
     const uint32_t s = irq_save();
-    if (os_nest++ == 0) REG32(VIC_INTENCLEAR) = CFG.isr2_sources;
+    const uint32_t before = os_masked();
+    ++os_nest;
+    vic_update(before);
     irq_restore(s);
 }
 
 void ResumeOSInterrupts(void)
 {
     const uint32_t s = irq_save();
-    if (os_nest && --os_nest == 0) REG32(VIC_INTENABLE) = CFG.isr2_sources;
+    const uint32_t before = os_masked();
+    if (os_nest) --os_nest;
+    vic_update(before);
     irq_restore(s);
 }
 
@@ -579,6 +690,7 @@ void StartOS(AppModeType mode)
     for (uint32_t i = 0; i < CFG.ntasks; ++i) {
         T(i).state = SUSPENDED;
         T(i).last_res = -1;
+        T(i).deferred = 0;
     }
     for (uint32_t i = 0; i < CFG.nresources; ++i) CFG.resource_dyn[i].owner = -1;
     for (uint32_t i = 0; i < CFG.nisrs; ++i) {

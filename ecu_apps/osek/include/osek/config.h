@@ -13,7 +13,7 @@ enum osek_alarm_action { OSEK_ACTION_ACTIVATETASK = 0, OSEK_ACTION_SETEVENT = 1,
 struct osek_task_cfg {
     void (*entry)(void);
     uint8_t base_prio;       /* level of PRIORITY: where it queues when activated */
-    uint8_t run_prio;        /* level it runs at: base_prio (SCHEDULE = FULL) or the top task level (NON) */
+    uint8_t run_prio;        /* level it runs at: base_prio, its internal resource's ceiling, or the top task level (NON) */
     uint8_t max_act;         /* ACTIVATION */
     uint8_t extended;        /* has events: may wait */
     uint32_t* stack_base;    /* lowest word of its own stack */
@@ -29,21 +29,28 @@ struct osek_task_dyn {
     uint8_t act;          /* activations (the running one included) */
     uint8_t has_ctx;      /* started: `sp` holds a saved context */
     int8_t last_res;      /* the most recently occupied resource, -1 none */
+    uint8_t deferred;     /* activations that wait for the end of the current (waiting) one (ECC2) */
     uint32_t* sp;         /* saved stack pointer while preempted or waiting */
     uint32_t events_set;  /* extended tasks */
     uint32_t events_wait;
 };
 
-/* A resource: its ceiling level. */
+/* A resource: its ceiling level and, if category-2 ISRs use it, its interrupt-level ceiling. */
 struct osek_resource_cfg {
-    uint8_t ceiling;
+    uint8_t ceiling;     /* task level: the highest of its tasks; the top task level if an ISR uses it */
+    int8_t isr_ceiling;  /* ISR level of the highest ISR that uses it, -1: tasks only */
+    uint32_t isr_mask;   /* VIC sources masked while it is occupied: every ISR of level <= isr_ceiling */
 };
+
+/* A resource's owner while an ISR holds it: OSEK_OWNER_ISR + the ISR's index. */
+#define OSEK_OWNER_ISR 0x100
 
 /* A resource's run-time state. */
 struct osek_resource_dyn {
-    int16_t owner;     /* task index, -1 free */
-    uint8_t prev_prio; /* the owner's level before it took the resource */
-    int8_t prev_res;   /* the owner's previously occupied resource (the LIFO chain) */
+    int16_t owner;      /* task index, OSEK_OWNER_ISR + ISR index, -1 free */
+    uint8_t prev_prio;  /* the owning task's level before it took the resource */
+    int8_t prev_res;    /* the owner's previously occupied resource (the LIFO chain) */
+    uint32_t prev_mask; /* the resources' VIC mask before it was taken */
 };
 
 /* A counter: its alarm base and, for a hardware counter, the SP804 timer driving it. */
@@ -79,6 +86,8 @@ struct osek_isr_cfg {
     uint8_t source;       /* VIC source 0…31 */
     uint8_t vic_slot;     /* vectored slot 0…15 (0 = highest priority) */
     int8_t counter;       /* a counter's timer interrupt: the counter, else -1 */
+    uint8_t level;        /* ISR level: rank of its PRIORITY among all ISRs' (0 lowest), for resource ceilings */
+    uint32_t resources;   /* bit r: may occupy resource r (OIL ISR RESOURCE) */
     void (*body)(void);
     void (*vector)(void); /* the generated entry the VIC slot points to */
 };

@@ -163,8 +163,6 @@ oil_config validate(const oil_file& file)
                 }
             }
             if (!prio) ck.fail(o.at, "TASK " + o.name + " has no PRIORITY");
-            if (!t.events.empty() && t.activation > 1)
-                ck.fail(o.at, "TASK " + o.name + ": an extended task (with EVENTs) has ACTIVATION = 1 (conformance class ECC1)");
             cfg.tasks.push_back(std::move(t));
         } else if (o.type == "COUNTER") {
             counter_config c;
@@ -236,15 +234,12 @@ oil_config validate(const oil_file& file)
             if (al.action.empty()) ck.fail(o.at, "ALARM " + o.name + " has no ACTION");
             cfg.alarms.push_back(al);
         } else if (o.type == "RESOURCE") {
+            resource_config r{o.name, false};
             for (const auto& a : o.attributes) {
-                if (a.name == "RESOURCEPROPERTY") {
-                    if (a.value != "STANDARD")
-                        ck.fail(a.at, "RESOURCEPROPERTY = " + a.value + " is not supported (only STANDARD resources)");
-                } else {
-                    ck.unknown(a, "RESOURCE", "RESOURCEPROPERTY");
-                }
+                if (a.name == "RESOURCEPROPERTY") r.internal = ck.one_of(a, {"STANDARD", "INTERNAL"}) == "INTERNAL";
+                else ck.unknown(a, "RESOURCE", "RESOURCEPROPERTY");
             }
-            cfg.resources.push_back({o.name});
+            cfg.resources.push_back(r);
         } else if (o.type == "EVENT") {
             event_config e;
             e.name = o.name;
@@ -267,12 +262,17 @@ oil_config validate(const oil_file& file)
                     i.source = ck.number(a, 0, 31);
                     src = true;
                 } else if (a.name == "RESOURCE") {
-                    ck.fail(a.at, "resources in ISRs are not supported (use SuspendOSInterrupts)");
+                    if (a.value == "RES_SCHEDULER") ck.fail(a.at, "ISR " + o.name + ": RES_SCHEDULER is for tasks only");
+                    i.resources.push_back(a.value);
+                    refs.push_back({"RESOURCE", a.value, a.at});
                 } else {
-                    ck.unknown(a, "ISR", "CATEGORY, PRIORITY, SOURCE");
+                    ck.unknown(a, "ISR", "CATEGORY, PRIORITY, SOURCE, RESOURCE");
                 }
             }
             if (!src) ck.fail(o.at, "ISR " + o.name + " has no SOURCE (its VIC interrupt source 0…31)");
+            if (i.category == 1 && !i.resources.empty())
+                ck.fail(o.at, "ISR " + o.name + ": a category-1 ISR calls no OS services, so it cannot use RESOURCE " + i.resources[0] +
+                                  " (make it CATEGORY = 2)");
             cfg.isrs.push_back(i);
         } else {
             ck.fail(o.at, "unknown object type " + o.type + " (supported: OS, TASK, ALARM, COUNTER, RESOURCE, EVENT, ISR, APPMODE)");
@@ -293,6 +293,26 @@ oil_config validate(const oil_file& file)
         } else if (find_type(r.name) != r.kind) {
             ck.fail(r.at, r.kind + " " + r.name + " is not declared" +
                               (find_type(r.name).empty() ? "" : " (" + r.name + " is a " + find_type(r.name) + ")"));
+        }
+    }
+    // Internal resources: at most one per task, not for NON tasks (theirs is the top level's), not in ISRs.
+    auto is_internal = [&](const std::string& n) {
+        return std::any_of(cfg.resources.begin(), cfg.resources.end(), [&](auto& r) { return r.name == n && r.internal; });
+    };
+    for (const auto& o : file.objects) {
+        if (o.type != "TASK" && o.type != "ISR") continue;
+        std::string internal;
+        for (const auto& a : o.attributes) {
+            if (a.name != "RESOURCE" || !is_internal(a.value)) continue;
+            if (o.type == "ISR")
+                ck.fail(a.at, "ISR " + o.name + ": RESOURCE " + a.value + " is INTERNAL (internal resources belong to tasks; use a STANDARD one)");
+            if (!internal.empty())
+                ck.fail(a.at, "TASK " + o.name + " lists a second INTERNAL resource " + a.value + " (it has " + internal + "; a task has at most one)");
+            internal = a.value;
+            for (const auto& b : o.attributes)
+                if (b.name == "SCHEDULE" && b.value == "NON")
+                    ck.fail(a.at, "TASK " + o.name + " is SCHEDULE = NON, which is already an internal resource (the top task level); "
+                                                     "it cannot also have INTERNAL " + a.value);
         }
     }
     for (const auto& al : cfg.alarms) {
@@ -323,7 +343,9 @@ oil_config validate(const oil_file& file)
 
     // Limits and interrupt sources.
     if (cfg.tasks.size() > 255) ck.fail(names.at(cfg.tasks[255].name)->at, "more than 255 tasks");
-    if (cfg.resources.size() > 32) ck.fail(names.at(cfg.resources[32].name)->at, "more than 31 resources (plus RES_SCHEDULER)");
+    std::size_t standard = 0;
+    for (const auto& r : cfg.resources)
+        if (!r.internal && ++standard > 32) ck.fail(names.at(r.name)->at, "more than 31 standard resources (plus RES_SCHEDULER)");
     if (cfg.appmodes.size() > 32) ck.fail({1, 1}, "more than 32 application modes");
     std::set<std::uint32_t> prios;
     for (const auto& t : cfg.tasks) prios.insert(t.priority);

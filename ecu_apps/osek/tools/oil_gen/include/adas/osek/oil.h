@@ -52,7 +52,7 @@ struct task_config {
     bool preemptive = true; ///< SCHEDULE = FULL
     std::uint32_t activation = 1; ///< ACTIVATION
     std::vector<std::string> autostart_modes; ///< AUTOSTART = TRUE { APPMODE = …; }
-    std::vector<std::string> resources; ///< RESOURCE = …
+    std::vector<std::string> resources; ///< RESOURCE = … (standard ones, and at most one INTERNAL)
     std::vector<std::string> events; ///< EVENT = … (non-empty: an extended task)
     std::uint32_t stack_size = 4096; ///< STACKSIZE in bytes
 };
@@ -82,9 +82,10 @@ struct alarm_config {
     bool absolute = false; ///< AUTOSTART TYPE = ABSOLUTE (ALARMTIME is a counter value)
 };
 
-/// A resource; its ceiling is computed from the tasks that use it.
+/// A resource; its ceiling is computed from the tasks and ISRs that use it.
 struct resource_config {
     std::string name; ///< its name (RES_SCHEDULER is implicit)
+    bool internal = false; ///< RESOURCEPROPERTY = INTERNAL: taken by its tasks while they run, not by GetResource
 };
 
 /// An event and its mask bit(s).
@@ -99,6 +100,7 @@ struct isr_config {
     std::uint32_t category = 2; ///< CATEGORY 1 or 2
     std::uint32_t priority = 1; ///< PRIORITY: higher nests into lower
     std::uint32_t source = 0; ///< SOURCE: VIC source 0…31
+    std::vector<std::string> resources; ///< RESOURCE = … (category 2, standard resources)
 };
 
 /// The OS object's attributes.
@@ -118,7 +120,7 @@ struct oil_config {
     std::vector<task_config> tasks; ///< file order: the task ids
     std::vector<counter_config> counters; ///< file order
     std::vector<alarm_config> alarms; ///< file order
-    std::vector<resource_config> resources; ///< RES_SCHEDULER first, then file order
+    std::vector<resource_config> resources; ///< RES_SCHEDULER first, then file order (internal ones too)
     std::vector<event_config> events; ///< masks allocated
     std::vector<isr_config> isrs; ///< the OIL ISRs in file order
 };
@@ -141,12 +143,16 @@ struct isr_slot {
     std::uint32_t source = 0; ///< VIC source
     std::uint32_t slot = 0; ///< VIC vectored slot (0 = highest)
     int counter = -1; ///< counter index of a timer interrupt, else -1
+    std::uint32_t priority = 0; ///< PRIORITY (ISRPRIORITY of a counter)
 };
 
 /// The kernel's ISR table: OIL ISRs by PRIORITY (highest first; ties in file order) then slot numbers.
 std::vector<isr_slot> isr_slots(const oil_config& c);
 /// The kernel's priority level of each task (compressed OIL priorities: 0 lowest).
 std::vector<std::uint32_t> task_levels(const oil_config& c);
+/// The ResourceType id of each resource of `c.resources`: the standard ones 0, 1, … (RES_SCHEDULER 0) as in the
+/// kernel's table, then the internal ones (ids past the table: GetResource answers E_OS_ID).
+std::vector<std::uint32_t> resource_ids(const oil_config& c);
 
 /// Writes the tables for `c`.
 generated_files generate(const oil_config& c);
