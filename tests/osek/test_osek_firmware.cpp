@@ -111,6 +111,23 @@ TEST(OsekFirmware, Isr2NestByPriorityAndTasksRunAfterTheOutermostIsr)
     EXPECT_LT(slot["SoftMid"], slot["TimerLow"]);
 }
 
+TEST(OsekFirmware, ResourcesInIsrsMaskUpToTheirInterruptCeiling)
+{
+    const auto r = run_os("isr_resource");
+    expect_os_test_passed(r, "isr_resource");
+    // A task holding Dev holds back Low, Mid and High (not Top) and the higher task; the released ISRs come by
+    // priority before the task. In Low, Pair masks Mid but not High; Dev masks High too.
+    EXPECT_NE(r.uart.find("log T m1 H M L U m2 Lin H Lp M Ld H Lout U m3 Lx T M H m4 m5 L"), std::string::npos) << r.uart;
+    // The ISR that returned with resources occupied is named in the ErrorHook by its id.
+    const auto names = names_of("isr_resource");
+    std::uint32_t low = 99;
+    for (const auto& i : names["isrs"])
+        if (i["name"] == "Low") low = i["id"];
+    const auto at = r.uart.find("ISREnd isr=");
+    ASSERT_NE(at, std::string::npos) << r.uart;
+    EXPECT_EQ(std::stoul(r.uart.substr(at + 11)), low) << r.uart;
+}
+
 TEST(OsekFirmware, ErrorHookSeesTheStatusServiceAndParameters)
 {
     const auto r = run_os("errors");
