@@ -128,6 +128,15 @@ TEST(OsekFirmware, ResourcesInIsrsMaskUpToTheirInterruptCeiling)
     EXPECT_EQ(std::stoul(r.uart.substr(at + 11)), low) << r.uart;
 }
 
+TEST(OsekFirmware, InternalResourceKeepsItsGroupFromPreemptingEachOther)
+{
+    const auto r = run_os("internal");
+    expect_os_test_passed(r, "internal");
+    // A, B, C share an internal resource: B, C and X (below its ceiling) wait for A's Schedule, C released by B
+    // waits for B's end; Out (above the ceiling) preempts at once; the chained B holds the resource again.
+    EXPECT_NE(r.uart.find("log A1 A2 O A3 A4 C1 B B+ C2 X A5 B B2 X"), std::string::npos) << r.uart;
+}
+
 TEST(OsekFirmware, ErrorHookSeesTheStatusServiceAndParameters)
 {
     const auto r = run_os("errors");
