@@ -25,7 +25,7 @@ void expect_os_test_passed(const vt::vecu_result& r, const std::string& name) { 
 
 constexpr std::uint32_t kind_of(std::uint32_t v) { return v >> 24; }
 constexpr std::uint32_t id_of(std::uint32_t v) { return v & 0xFFFFFFu; }
-constexpr std::uint32_t activate = 5, run = 1, isr_enter = 3, isr_exit = 4;
+constexpr std::uint32_t activate = 5, run = 1, isr_enter = 3, isr_exit = 4, terminate = 7;
 
 nlohmann::json names_of(const std::string& test)
 {
@@ -135,6 +135,31 @@ TEST(OsekFirmware, InternalResourceKeepsItsGroupFromPreemptingEachOther)
     // A, B, C share an internal resource: B, C and X (below its ceiling) wait for A's Schedule, C released by B
     // waits for B's end; Out (above the ceiling) preempts at once; the chained B holds the resource again.
     EXPECT_NE(r.uart.find("log A1 A2 O A3 A4 C1 B B+ C2 X A5 B B2 X"), std::string::npos) << r.uart;
+}
+
+TEST(OsekFirmware, Ecc2QueuesActivationsOfExtendedTasks)
+{
+    const auto r = run_os("ecc2");
+    expect_os_test_passed(r, "ecc2");
+    // E1's activations while it waits queue (the fourth is E_OS_LIMIT) and each starts, events cleared, when
+    // the previous one ends; its own activation before WaitEvent does not end the wait; E1 and E2 (one
+    // priority) run in the order their events released them.
+    EXPECT_NE(r.uart.find("log E1.1 m1 e1.1 E1.2 m2 e1.2 E1.3 e1.3 m3 E1.4 self m4 e1.4 E1.5 e1.5 E2.1 E1.6 m5 e1.6 e2.1 E2.2 m6 e2.2"),
+              std::string::npos)
+        << r.uart;
+    // The trace: six activations of E1 (the refused one is not traced) and six terminations.
+    const auto names = names_of("ecc2");
+    std::uint32_t e1 = 99;
+    for (const auto& t : names["tasks"])
+        if (t["name"] == "E1") e1 = t["id"];
+    int activations = 0, terminations = 0;
+    for (const auto& t : r.trace) {
+        if (id_of(t.value) != e1) continue;
+        activations += kind_of(t.value) == activate;
+        terminations += kind_of(t.value) == terminate;
+    }
+    EXPECT_EQ(activations, 6);
+    EXPECT_EQ(terminations, 6);
 }
 
 TEST(OsekFirmware, ErrorHookSeesTheStatusServiceAndParameters)
