@@ -124,6 +124,59 @@ TEST(OilGenerate, WritesIdsTablesAndNames)
     EXPECT_EQ(j["alarms"][0]["period_ns"], 2'000'000);
 }
 
+namespace {
+// Resources in ISRs, an internal resource and an ECC2 task.
+const char* classes = R"(OIL_VERSION = "2.5";
+CPU ecu {
+    OS os {};
+    EVENT Ev {};
+    RESOURCE Grp { RESOURCEPROPERTY = INTERNAL; };
+    RESOURCE Dev {};
+    RESOURCE Pair {};
+    TASK A { PRIORITY = 1; RESOURCE = Grp; RESOURCE = Dev; };
+    TASK B { PRIORITY = 3; RESOURCE = Grp; };
+    TASK C { PRIORITY = 5; };
+    TASK E { PRIORITY = 3; EVENT = Ev; ACTIVATION = 4; };
+    COUNTER Sys { TIMER = 0; ISRPRIORITY = 1; };
+    ISR Low  { CATEGORY = 2; PRIORITY = 2; SOURCE = 20; RESOURCE = Dev; RESOURCE = Pair; };
+    ISR Mid  { CATEGORY = 2; PRIORITY = 3; SOURCE = 21; RESOURCE = Pair; };
+    ISR High { CATEGORY = 2; PRIORITY = 4; SOURCE = 22; RESOURCE = Dev; };
+    ISR Top  { CATEGORY = 1; PRIORITY = 6; SOURCE = 23; };
+};
+)";
+} // namespace
+
+TEST(OilValidate, ReadsInternalResourcesIsrResourcesAndEcc2Tasks)
+{
+    const auto c = load(classes);
+    ASSERT_EQ(c.resources.size(), 4u);
+    EXPECT_TRUE(c.resources[1].internal);
+    EXPECT_FALSE(c.resources[2].internal);
+    EXPECT_EQ(c.isrs[0].resources, (std::vector<std::string>{"Dev", "Pair"}));
+    EXPECT_EQ(c.tasks[3].activation, 4u) << "an extended task with ACTIVATION > 1 (ECC2)";
+    // The internal resource's id comes after the standard ones: it is not in the kernel's table.
+    EXPECT_EQ(resource_ids(c), (std::vector<std::uint32_t>{0, 3, 1, 2}));
+}
+
+TEST(OilGenerate, WritesInternalResourceLevelsAndInterruptCeilings)
+{
+    const auto g = generate(load(classes));
+    EXPECT_NE(g.header.find("#define Grp ((ResourceType)3) /* INTERNAL"), std::string::npos) << g.header;
+    EXPECT_NE(g.header.find("#define Dev ((ResourceType)1)\n"), std::string::npos) << g.header;
+    // Levels: A 0, B and E 1, C 2. A runs at Grp's ceiling (B's level 1); its resources are RES_SCHEDULER|Dev.
+    // E: 4 activations, extended. ISR levels: Sys 0, Low 1, Mid 2, High 3, Top 4 (slots in reverse).
+    // Dev (Low, High; task A): ceiling = the top task level, ISR ceiling High's 3, masks Sys (source 4), Low,
+    // Mid, High but not Top; Pair (Low, Mid): ISR ceiling 2, masks Sys, Low, Mid.
+    for (const char* s : {"{OSEK_TASK_A, 0, 1, 1, 0, stack_A, 1024, 0x3u, 0x0u}", "{OSEK_TASK_B, 1, 1, 1, 0,", "{OSEK_TASK_E, 1, 1, 4, 1,",
+                          "    {2, -1, 0x0u}, /* RES_SCHEDULER */", "    {2, 3, 0x700010u}, /* Dev */",
+                          "    {2, 2, 0x300010u}, /* Pair */", "static struct osek_resource_dyn resource_dyn[3];",
+                          "resources, resource_dyn, 3,", "{2, 20, 3, -1, 1, 0x6u, OSEK_ISR_Low, vector_Low}",
+                          "{2, 22, 1, -1, 3, 0x2u, OSEK_ISR_High, vector_High}", "{1, 23, 0, -1, 4, 0x0u, OSEK_ISR_Top, vector_Top}",
+                          "{2, 4, 4, 0, 0, 0x0u, NULL, vector_Sys}", "static uint8_t queue_slots[3][7];"})
+        EXPECT_NE(g.source.find(s), std::string::npos) << s << "\n" << g.source;
+    EXPECT_EQ(g.source.find("/* Grp */"), std::string::npos) << "internal resources are not in the kernel's table";
+}
+
 TEST(OilErrors, NameTheLineAndColumn)
 {
     struct bad {
@@ -147,6 +200,19 @@ TEST(OilErrors, NameTheLineAndColumn)
         {cpu(" RESOURCE r { RESOURCEPROPERTY = LINKED; };\n"),
          "app.oil:4:15: error: RESOURCEPROPERTY = LINKED is not supported (allowed: STANDARD, INTERNAL)"},
         {cpu(" WIDGET w {};\n"), "app.oil:4:2: error: unknown object type WIDGET"},
+        {cpu(" RESOURCE r {};\n ISR i { CATEGORY = 1; SOURCE = 20; RESOURCE = r; };\n"),
+         "app.oil:5:2: error: ISR i: a category-1 ISR calls no OS services, so it cannot use RESOURCE r (make it CATEGORY = 2)"},
+        {cpu(" ISR i { SOURCE = 20; RESOURCE = RES_SCHEDULER; };\n"), "app.oil:4:23: error: ISR i: RES_SCHEDULER is for tasks only"},
+        {cpu(" ISR i { SOURCE = 20; RESOURCE = nope; };\n"), "app.oil:4:23: error: RESOURCE nope is not declared"},
+        {cpu(" RESOURCE g { RESOURCEPROPERTY = INTERNAL; };\n ISR i { SOURCE = 20; RESOURCE = g; };\n"),
+         "app.oil:5:23: error: ISR i: RESOURCE g is INTERNAL (internal resources belong to tasks; use a STANDARD one)"},
+        {cpu(" RESOURCE g { RESOURCEPROPERTY = INTERNAL; };\n RESOURCE h { RESOURCEPROPERTY = INTERNAL; };\n"
+             " TASK t { PRIORITY = 1; RESOURCE = g; RESOURCE = h; };\n"),
+         "app.oil:6:39: error: TASK t lists a second INTERNAL resource h (it has g; a task has at most one)"},
+        {cpu(" RESOURCE g { RESOURCEPROPERTY = INTERNAL; };\n TASK t { PRIORITY = 1; SCHEDULE = NON; RESOURCE = g; };\n"),
+         "app.oil:5:41: error: TASK t is SCHEDULE = NON, which is already an internal resource"},
+        {cpu(" ISR i { SOURCE = 20; RESOURCES = r; };\n"),
+         "app.oil:4:23: error: unknown attribute RESOURCES in ISR (allowed here: CATEGORY, PRIORITY, SOURCE, RESOURCE)"},
         {"OIL_VERSION = \"2.5\";\n/* never closed\nCPU c {};\n", "app.oil:2:1: error: comment not closed"},
         {"OIL_VERSION = \"2.5\";\n#include <std.oil>\n", "app.oil:2:1: error: preprocessor directives"},
         {"OIL_VERSION = \"2.5\";\nCPU c {\n TASK t { PRIORITY = 1; };\n};\n", "app.oil:1:1: error: no OS object"},
