@@ -224,7 +224,7 @@ TEST(OsekFirmware, TaskTraceGivesTheKnownExecutionTimes)
 TEST(OsekFirmware, ScheduleAndTraceDoNotDependOnTheQuantum)
 {
     // Interrupt times, preemptions and the whole trace are the same whatever the synchronisation quantum.
-    for (const char* fw : {"isr_nesting", "alarms"}) {
+    for (const char* fw : {"isr_nesting", "alarms", "isr_resource"}) {
         const auto a = run_os(fw, 13us);
         const auto b = run_os(fw, 2ms);
         expect_os_test_passed(a, fw);
