@@ -2,7 +2,7 @@
 set(bare_ld ${CMAKE_CURRENT_SOURCE_DIR}/bare.ld)
 adas_add_firmware(exit42 SOURCES exit42.S LINKER_SCRIPT ${bare_ld} LINK_OPTIONS -nostdlib)
 adas_add_firmware(count_loop SOURCES count_loop.S LINKER_SCRIPT ${bare_ld} LINK_OPTIONS -nostdlib)
-foreach(fw int_arith vfp_arith newlib_io timer_irq nested_irq irq_unmask wfi_idle hello)
+foreach(fw int_arith vfp_arith newlib_io timer_irq timer_wake nested_irq irq_unmask wfi_idle hello)
   adas_add_firmware(${fw} SOURCES ${fw}.c LIBRARIES bsp)
 endforeach()
 adas_add_firmware(fault_data SOURCES fault.c LIBRARIES bsp DEFINES FAULT_KIND=1)

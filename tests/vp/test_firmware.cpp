@@ -1,6 +1,7 @@
 // Whole-system tests: real firmware with known results on the VP (Renode style: boot it, check its UART output).
 #include <gtest/gtest.h>
 
+#include <map>
 #include <regex>
 
 #include "vp_test_support.h"
@@ -66,6 +67,69 @@ TEST(Firmware, TimerTimesDoNotDependOnTheQuantum)
     EXPECT_EQ(a.uart, b.uart);
     EXPECT_EQ(a.instructions, b.instructions);
     EXPECT_EQ(a.local_time, b.local_time);
+}
+
+namespace {
+/// timer_wake's samples: "<what> <k>" → (TimerValue, low cycle count), read in one block (the same time).
+std::map<std::string, std::pair<std::int64_t, std::int64_t>> timer_samples(const std::string& uart)
+{
+    std::map<std::string, std::pair<std::int64_t, std::int64_t>> s;
+    const std::regex line(R"((\w+ \d+) value (\d+) cycles (\d+))");
+    for (auto it = std::sregex_iterator(uart.begin(), uart.end(), line); it != std::sregex_iterator(); ++it)
+        s[(*it)[1]] = {std::stoll((*it)[2]), std::stoll((*it)[3])};
+    return s;
+}
+} // namespace
+
+// Issue 20, item 11: TimerValue read right after the timer's interrupt woke the CPU (ecu_apps/tests/timer_wake.c).
+TEST(Firmware, TimerValueAfterTheWakeUpCountsOnFromTheReload)
+{
+    constexpr std::int64_t load = 100'000, rounds = 3;
+    // TIMCLK = the CPU clock: one tick per cycle, so the counter must agree with the cycle counter to the cycle
+    // across the WFI skip and the exception entry.
+    auto fast = test::config_of({"timer_wake"});
+    fast.vecus[0].timclk_hz = fast.vecus[0].cpu.clock_hz;
+    const auto f = test::run_platform(fast).at(0);
+    ASSERT_EQ(f.state, vecu_state::exited) << f.fault;
+    auto s = timer_samples(f.uart);
+    ASSERT_EQ(s.size(), 1u + 3 * rounds) << f.uart;
+    const auto [v0, c0] = s["start 0"];
+    EXPECT_GT(v0, load - 100) << "the counter starts from the whole Load (written before the 32-bit mode)";
+    const std::int64_t expiry0 = c0 - (load - v0); // the cycle the counter was started at
+    for (std::int64_t k = 0; k < rounds; ++k) {
+        const auto kk = std::to_string(k);
+        const auto [vw, cw] = s["wfi " + kk];
+        const auto [vb, cb] = s["busy " + kk];
+        const auto [vi, ci] = s["isr " + kk];
+        // Counter = Load − cycles since the k-th reload: the wake-up lands on the expiry and time runs on from there.
+        EXPECT_EQ(load - vw, cw - (expiry0 + (k + 1) * load)) << "wfi " << k;
+        EXPECT_LE(load - vw, 10) << "main reads a few instructions after the wake-up";
+        EXPECT_EQ(vw - vb, cb - cw) << "busy " << k;
+        EXPECT_GE(cb - cw, 2000) << "the busy loop's 1000 × 2 instructions";
+        EXPECT_EQ(load - vi, ci - (expiry0 + (rounds + 1 + k) * load)) << "isr " << k;
+        EXPECT_GE(load - vi, 10) << "the exception entry and the BSP's IRQ prologue take cycles";
+        EXPECT_LE(load - vi, 100) << "isr " << k;
+    }
+    // The Versatile PB's TIMCLK of 1 MHz: a tick is 100 cycles. Read less than a tick after the interrupt, the
+    // value is the reload value (what the firmware sees at once); after the busy loop it is ~20 ticks down.
+    const auto r = test::run_platform(test::config_of({"timer_wake"})).at(0);
+    ASSERT_EQ(r.state, vecu_state::exited) << r.fault;
+    s = timer_samples(r.uart);
+    ASSERT_EQ(s.size(), 1u + 3 * rounds) << r.uart;
+    EXPECT_EQ(s["start 0"].first, load);
+    EXPECT_NEAR(static_cast<double>(s["wfi 0"].second - s["start 0"].second), load * 100.0, 50)
+        << "the first period is all of Load (100 ms), not Load mod 65536";
+    for (std::int64_t k = 0; k < rounds; ++k) {
+        const auto kk = std::to_string(k);
+        const auto [vw, cw] = s["wfi " + kk];
+        const auto [vb, cb] = s["busy " + kk];
+        EXPECT_EQ(vw, load) << "wfi " << k;
+        EXPECT_EQ(load - vb, (cb - cw) / 100) << "busy " << k << ": whole ticks since the wake-up";
+        EXPECT_EQ(s["isr " + kk].first, load) << "isr " << k;
+        if (k > 0) {
+            EXPECT_EQ(cw - s["wfi " + std::to_string(k - 1)].second, load * 100) << "period " << k;
+        }
+    }
 }
 
 TEST(Firmware, NestedInterruptsByVicPriority)

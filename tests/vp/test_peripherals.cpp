@@ -282,6 +282,65 @@ TEST_F(PeripheralTest, Sp804OneShotPrescaleAnd16BitModes)
     EXPECT_EQ(ctx.events().next(), at(1003us) + 65535us);
 }
 
+TEST_F(PeripheralTest, Sp804CounterRunsOnFromTheReloadAfterTheInterrupt)
+{
+    // TRM: at zero the periodic counter reloads TimerXLoad and goes on decrementing at TIMCLK, so a read after the
+    // interrupt shows Load minus the ticks since it (prescaled), not Load until the interrupt is cleared.
+    timer_sp804 timer("timer01", ctx, 1'000'000);
+    irq_input line;
+    timer.irq.bind(line);
+    attach(timer);
+    driver->write(0x00, 1000, at(0us));
+    driver->write(0x08, 0xE2, at(0us)); // periodic, 32-bit, prescale 1: 1 µs ticks
+    ctx.events().run_due(at(1ms));
+    ASSERT_TRUE(line.level());
+    EXPECT_EQ(driver->read(0x04, at(1ms)), 1000u) << "reloaded at the interrupt";
+    EXPECT_EQ(driver->read(0x04, at(1ms + 999ns)), 1000u) << "less than one tick later";
+    EXPECT_EQ(driver->read(0x04, at(1ms + 1us)), 999u);
+    EXPECT_EQ(driver->read(0x04, at(1ms + 37us)), 963u) << "the interrupt is still pending: counting goes on";
+    driver->write(0x0C, 1, at(1ms + 40us));
+    EXPECT_EQ(driver->read(0x04, at(1ms + 40us)), 960u) << "clearing the interrupt does not touch the counter";
+    // An expiry noticed late (the CPU ran past it to the end of its block) still reloaded at its own time.
+    ctx.events().run_due(at(2ms + 300us));
+    EXPECT_EQ(driver->read(0x04, at(2ms + 300us)), 700u);
+    EXPECT_EQ(ctx.events().next(), at(3ms));
+    // Prescale 16: Load 100 = 1.6 ms; 40 µs after the interrupt the counter is 2 ticks (of 16 µs) down.
+    driver->write(0x28, 0xE6, at(3ms)); // timer 2: periodic, 32-bit, ÷16
+    driver->write(0x20, 100, at(3ms));
+    ctx.events().run_due(at(4600us));
+    EXPECT_EQ(driver->read(0x24, at(4600us + 40us)), 98u);
+    EXPECT_EQ(driver->read(0x24, at(4600us + 47us)), 98u);
+    EXPECT_EQ(driver->read(0x24, at(4600us + 48us)), 97u);
+}
+
+TEST_F(PeripheralTest, Sp804LoadWrittenBeforeThe32BitModeKeepsAll32Bits)
+{
+    timer_sp804 timer("timer01", ctx, 1'000'000);
+    irq_input line;
+    timer.irq.bind(line);
+    attach(timer);
+    // In 16-bit mode bits 15:0 count and bits 31:16 stay as loaded (TRM: not cleared in 16-bit mode).
+    driver->write(0x28, 0xA0, at(0us));     // timer 2: enabled, free-running, 16-bit, IntEnable
+    driver->write(0x20, 0x1'0010, at(0us)); // 16 ticks to count
+    EXPECT_EQ(driver->read(0x24, at(5us)), 0x1'000Bu);
+    EXPECT_EQ(ctx.events().next(), at(16us));
+    ctx.events().run_due(at(16us));
+    EXPECT_TRUE(line.level());
+    EXPECT_EQ(driver->read(0x24, at(17us)), 0x1'FFFEu) << "free-running 16-bit wraps the low half to 0xFFFF";
+    driver->write(0x28, 0, at(20us));
+    driver->write(0x2C, 1, at(20us));
+    // The BSP's order (bsp/src/drivers.c): Control 0 (16-bit, disabled), Load, then Control with 32-bit mode. The
+    // counter must start from the whole Load (the first period was Load mod 65536 ticks before).
+    driver->write(0x08, 0, at(1ms));
+    driver->write(0x00, 100'000, at(1ms));
+    EXPECT_EQ(driver->read(0x04, at(1ms)), 100'000u) << "TRM: Value reflects a Load write at once";
+    driver->write(0x08, 0xE2, at(1ms));
+    EXPECT_EQ(ctx.events().next(), at(101ms)) << "first period: all 100000 ticks";
+    EXPECT_EQ(driver->read(0x04, at(51ms)), 50'000u);
+    ctx.events().run_due(at(101ms));
+    EXPECT_EQ(ctx.events().next(), at(201ms));
+}
+
 namespace {
 /// A SystemC testbench: an SC_THREAD that waits and accesses the timer at the kernel time.
 struct timer_bench : sc_core::sc_module {

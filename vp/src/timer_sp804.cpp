@@ -109,11 +109,15 @@ std::uint32_t timer_sp804::max_value(const state& s) const { return (s.regs->con
 
 std::uint32_t timer_sp804::current_value(const state& s, sim_time t) const
 {
-    if (!s.running || t <= s.start) return s.held & max_value(s);
+    // The Value register is 32 bits in both sizes; a 16-bit counter decrements bits 15:0 and leaves 31:16 as
+    // loaded (TRM: they are not cleared in 16-bit mode).
+    const std::uint32_t mask = max_value(s);
+    if (!s.running || t <= s.start) return s.held;
     const auto dt = static_cast<unsigned __int128>((t - s.start).count());
     const auto ticks = dt * timclk_hz_ / (static_cast<unsigned __int128>(tick_ns(s)) * 1'000'000'000u);
-    const std::uint32_t held = s.held & max_value(s);
-    return ticks >= held ? 0 : static_cast<std::uint32_t>(held - ticks);
+    const std::uint32_t counting = s.held & mask;
+    const std::uint32_t left = ticks >= counting ? 0 : static_cast<std::uint32_t>(counting - ticks);
+    return (s.held & ~mask) | left;
 }
 
 sim_time timer_sp804::time_after_ticks(const state& s, sim_time from, std::uint64_t ticks) const
@@ -125,10 +129,12 @@ sim_time timer_sp804::time_after_ticks(const state& s, sim_time from, std::uint6
 
 void timer_sp804::restart(state& s, std::uint32_t value, sim_time t)
 {
-    s.held = value & max_value(s);
+    // All 32 bits are kept: the BSP writes Load before it sets the 32-bit mode, and the counter must then
+    // start from the whole value, not from its low half.
+    s.held = value;
     s.start = t;
     s.running = (s.regs->control.value & ctl_enable) != 0;
-    if (s.running) s.expiry->schedule(time_after_ticks(s, t, s.held));
+    if (s.running) s.expiry->schedule(time_after_ticks(s, t, s.held & max_value(s)));
     else s.expiry->cancel();
 }
 
@@ -147,14 +153,15 @@ void timer_sp804::expired(state& s, sim_time at)
         s.held = 0;
         s.running = false; // halts at zero until reprogrammed
     } else {
-        std::uint32_t next = (ctl & ctl_periodic) ? (s.regs->load.value & max_value(s)) : max_value(s);
-        if (next == 0) {
+        const std::uint32_t mask = max_value(s);
+        std::uint32_t next = (ctl & ctl_periodic) ? s.regs->load.value : ((s.held & ~mask) | mask);
+        if ((next & mask) == 0) {
             warn_once("load0", "periodic reload of 0 would expire continuously: using a period of 1 tick");
-            next = 1;
+            next |= 1;
         }
         s.held = next;
         s.start = at;
-        s.expiry->schedule(time_after_ticks(s, at, next));
+        s.expiry->schedule(time_after_ticks(s, at, next & mask));
     }
     update_irq();
 }
