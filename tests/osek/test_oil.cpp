@@ -106,7 +106,8 @@ TEST(OilGenerate, WritesIdsTablesAndNames)
                           "#define RES_SCHEDULER ((ResourceType)0)", "#define Bus ((ResourceType)1)",
                           "#define EvA ((EventMaskType)0x2u)", "#define Wake ((AlarmType)0)", "#define Diag ((AppModeType)1)",
                           "#define OSTICKDURATION_Sys 500000ull", "#define OSMAXALLOWEDVALUE OSMAXALLOWEDVALUE_Sys",
-                          "DeclareIsr(Rx);", "ALARMCALLBACK(on_cb);"})
+                          "DeclareIsr(Rx);", "ALARMCALLBACK(on_cb);", "#define OSALARMTIME_Wake 3u",
+                          "#define OSCYCLETIME_Wake 4u"})
         EXPECT_NE(g.header.find(s), std::string::npos) << s << "\n" << g.header;
     // Low: level 0, runs at the top level 2 (non-preemptive), 3 activations, basic, resources RES_SCHEDULER|Bus,
     // autostart in mode 1 (Diag). Bus's ceiling is High's level 2.
@@ -122,6 +123,7 @@ TEST(OilGenerate, WritesIdsTablesAndNames)
     EXPECT_EQ(j["tasks"][1]["name"], "High");
     EXPECT_EQ(j["isrs"][2]["name"], "Sys");
     EXPECT_EQ(j["alarms"][0]["period_ns"], 2'000'000);
+    EXPECT_EQ(g.header.find("OSCYCLETIME_Cb"), std::string::npos) << "Cb is not autostarted: no schedule to publish";
 }
 
 TEST(OilErrors, NameTheLineAndColumn)

@@ -98,8 +98,14 @@ generated_files generate(const oil_config& c)
     for (const auto& e : c.events) h << "#define " << e.name << " ((EventMaskType)" << hex(*e.mask) << ")\n";
     h << "\n/* alarms */\n";
     for (std::size_t i = 0; i < c.alarms.size(); ++i) {
-        h << "#define " << c.alarms[i].name << " ((AlarmType)" << i << ")\n";
-        if (!c.alarms[i].callback.empty()) h << "ALARMCALLBACK(" << c.alarms[i].callback << ");\n";
+        const auto& a = c.alarms[i];
+        h << "#define " << a.name << " ((AlarmType)" << i << ")\n";
+        if (!a.callback.empty()) h << "ALARMCALLBACK(" << a.callback << ");\n";
+        // An autostarted alarm's schedule in counter ticks, so the application's notion of its period and phase
+        // comes from the OIL file too (e.g. a periodic task's clock).
+        if (!a.autostart_modes.empty())
+            h << "#define OSALARMTIME_" << a.name << " " << a.alarmtime << "u\n#define OSCYCLETIME_" << a.name << " "
+              << a.cycletime << "u\n";
     }
     h << "\n/* counters (IncrementCounter ids and their constants) */\n";
     for (std::size_t i = 0; i < c.counters.size(); ++i) {
