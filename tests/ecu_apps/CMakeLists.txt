@@ -25,6 +25,19 @@ if(TARGET adas-cosim AND TARGET vehicle_fmu AND TARGET traffic_fmu)
     add_dependencies(test_configurations fw_sc_scb fw_sc_scd_ecu1 fw_sc_scd_ecu2)
   endif()
   gtest_discover_tests(test_configurations DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300 LABELS ecu_apps)
+
+  # Every frame of SCA–SCD at its adas.dbc cycle, from the VP's candump trace (2 s of each country drive).
+  if(TARGET vp_fmu)
+    add_executable(test_sc_frame_periods test_sc_frame_periods.cpp)
+    target_link_libraries(test_sc_frame_periods PRIVATE adas_vp GTest::gtest GTest::gtest_main)
+    target_include_directories(test_sc_frame_periods PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+    target_compile_definitions(test_sc_frame_periods PRIVATE ADAS_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+      ADAS_TEST_FMU_DIR="${ADAS_FMU_DIR}" ADAS_TEST_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
+      ADAS_TEST_FIRMWARE_DIR="${ADAS_FIRMWARE_DIR}")
+    add_dependencies(test_sc_frame_periods adas-cosim vehicle_fmu traffic_fmu driver_fmu vp_fmu fw_sc_sca fw_sc_scb
+      fw_sc_scc_atc fw_sc_scc_lka fw_sc_scd_ecu1 fw_sc_scd_ecu2)
+    gtest_discover_tests(test_sc_frame_periods DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120 LABELS ecu_apps)
+  endif()
 endif()
 
 # The ten generated system-configuration scenarios match their generator (docs/adas-apps.md "Scenarios").

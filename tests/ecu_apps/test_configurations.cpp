@@ -117,8 +117,9 @@ INSTANTIATE_TEST_SUITE_P(CountryOsek, Configuration,
                          [](const auto& info) { return info.param; });
 
 // SCB's task execution times from its task trace (docs/adas-apps.md "SCB and SCD"): 3 s of the country drive, the
-// vECU's trace through scripts/task_trace.py. Both tasks run every 1 ms; their execution times (net of preemption
-// and ISR bodies) must be positive and far below the 1 ms period (paper: ~2 µs ATC, ~8 µs LKA).
+// vECU's trace through scripts/task_trace.py. Both tasks run every 2 ms (adas.dbc's cycle of the frames they send);
+// their execution times (net of preemption and ISR bodies) must be positive and far below the period (paper: ~2 µs
+// ATC, ~8 µs LKA).
 TEST(ScbTaskTrace, AtcAndLkaExecutionTimesFromTheTaskTrace)
 {
     temp_dir dir;
@@ -138,8 +139,9 @@ TEST(ScbTaskTrace, AtcAndLkaExecutionTimesFromTheTaskTrace)
     for (const std::string name : {"ATC", "LKA"}) {
         ASSERT_TRUE(task.contains(name)) << r.output;
         const auto& t = task.at(name);
-        EXPECT_GE(t["jobs"].get<int>(), 2990) << name << ": every 1 ms for 3 s";
-        EXPECT_NEAR(t["period_ns"]["mean"].get<double>(), 1e6, 1e3) << name;
+        EXPECT_GE(t["jobs"].get<int>(), 1495) << name << ": every 2 ms for 3 s";
+        EXPECT_LE(t["jobs"].get<int>(), 1501) << name << ": every 2 ms for 3 s";
+        EXPECT_NEAR(t["period_ns"]["mean"].get<double>(), 2e6, 1e3) << name;
         EXPECT_GT(t["exec_ns"]["min"].get<double>(), 0) << name;
         EXPECT_LT(t["exec_ns"]["max"].get<double>(), 100e3) << name;
         RecordProperty(name + "_exec_mean_ns", std::to_string(t["exec_ns"]["mean"].get<double>()));

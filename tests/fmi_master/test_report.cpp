@@ -114,7 +114,7 @@ TEST(Report, OneRunGivesThePaperFiguresAndItsNumbers)
     const std::string md = adas::test::read_text(scd / "report.md");
     for (const char* s : {"country_scd", "lane_position.png", "tasks.png", "plot.png", "scd_ecu1", "scd_ecu2"})
         EXPECT_NE(md.find(s), std::string::npos) << s << "\n" << md;
-    // The task table names the tasks from oil-gen's names: ATC on ecu1, LKA on ecu2, each run every 1 ms.
+    // The task table names the tasks from oil-gen's names: ATC on ecu1, LKA on ecu2, each run every 2 ms.
     EXPECT_TRUE(std::regex_search(md, std::regex(R"(\| scd_ecu1 \| ATC \| [1-9][0-9]+ \|)"))) << md;
     EXPECT_TRUE(std::regex_search(md, std::regex(R"(\| scd_ecu2 \| LKA \| [1-9][0-9]+ \|)"))) << md;
     // The key numbers come from the run: its top gear, its step count.

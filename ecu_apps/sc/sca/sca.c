@@ -2,8 +2,9 @@
  * CAN receive interrupt, the main loop only waits (WFI):
  *   RBS_LaneGeometry, RBS_LaneAngles, RBS_Driver update the LKA inputs; RBS_LaneAngles (the last lane frame of a
  *   cycle: the residual bus sends 0x200 before 0x201) runs lka_step and sends LKA_Steering.
- *   RBS_Powertrain updates engine speed and clutch, runs atc_step at the simulated time and sends ATC_Gear;
- *   RBS_Driver also runs atc_step (new throttle) and sends ATC_Gear when the command changed.
+ *   RBS_Driver updates the throttle (and the LKA's mode and lane); RBS_Powertrain (the last frame of a cycle, after
+ *   RBS_Driver) updates engine speed and clutch, runs atc_step at the simulated time and sends ATC_Gear: once per
+ *   residual-bus cycle, adas.dbc's GenMsgCycleTime for ATC_Gear.
  * The frames are packed and unpacked by ecu_apps/sc/common/sc_frames.c. */
 #include <stdint.h>
 
@@ -18,7 +19,6 @@ static lka_inputs lka_in;
 static atc_params atc_p;
 static atc_state atc_s;
 static atc_inputs atc_in;
-static int gear_sent = -100;          /* last ATC_Gear command on the bus */
 static volatile uint32_t tx_busy;     /* frames not sent: all mailboxes busy */
 static volatile uint32_t lka_runs, atc_runs;
 
@@ -41,15 +41,12 @@ static void run_lka(void)
     ++lka_runs;
 }
 
-static void run_atc(int always_send)
+static void run_atc(void)
 {
-    const int gear = atc_step(&atc_p, &atc_s, &atc_in, now_s());
+    const sc_atc_gear f = {atc_step(&atc_p, &atc_s, &atc_in, now_s())};
     ++atc_runs;
-    if (!always_send && gear == gear_sent) return;
-    const sc_atc_gear f = {gear};
     uint8_t d[8];
     send(SC_ID_ATC_GEAR, sc_pack_atc_gear(&f, d), d);
-    gear_sent = gear;
 }
 
 static void on_frame(const struct can_msg* m)
@@ -78,7 +75,6 @@ static void on_frame(const struct can_msg* m)
         lka_in.mode = r.lka_mode;
         lka_in.lane_select = r.lane_select;
         atc_in.throttle = r.throttle;
-        run_atc(0);
         break;
     }
     case SC_ID_RBS_POWERTRAIN: {
@@ -86,7 +82,7 @@ static void on_frame(const struct can_msg* m)
         sc_unpack_rbs_powertrain(m->data, &p);
         atc_in.engine_rpm = p.engine_rpm;
         atc_in.clutch_released = p.clutch_released;
-        run_atc(1);
+        run_atc();
         break;
     }
     default:

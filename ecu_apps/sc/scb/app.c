@@ -4,10 +4,12 @@
  *   SCD ecu2 (../scd/ecu2.oil): SC_WITH_LKA and SC_LKA_MODE_FROM_STATUS: LKA, its mode from ATC_Status.
  * Data path: the CAN receive ISR (category 2, VIC source 24) only moves frames from the controller's FIFO into a
  * ring and sets the event FrameEvent of the extended task Rx; Rx decodes them (sc_frames.h) into the shared signal
- * buffer under the resource Signals. ATC and LKA, activated by 1 ms cyclic alarms, take a consistent copy of the
- * buffer under the same resource, run atc_step()/lka_step() and send ATC_Gear (+ ATC_Status) / LKA_Steering.
- * Rx has the highest priority, so fresh frames are decoded before the 1 ms tasks run; the resource's ceiling is
- * Rx's priority, so Rx cannot update the buffer while a task copies it. Between jobs the OS idle loop sleeps (WFI). */
+ * buffer under the resource Signals. ATC and LKA, activated by 2 ms cyclic alarms (adas.dbc's GenMsgCycleTime of
+ * the frames they send), take a consistent copy of the buffer under the same resource, run atc_step()/lka_step()
+ * and send ATC_Gear (+ ATC_Status) / LKA_Steering once per job. The alarms expire at 1, 3, 5 ms …: 1 ms after the
+ * residual bus sent a cycle's frames, when they have arrived. Rx has the highest priority, so fresh frames are
+ * decoded before the tasks run; the resource's ceiling is Rx's priority, so Rx cannot update the buffer while a
+ * task copies it. Between jobs the OS idle loop sleeps (WFI). */
 #include <stdint.h>
 
 #include "adas_apps/atc.h"
@@ -115,7 +117,8 @@ TASK(ATC)
 {
     signal_buffer in;
     snapshot(&in);
-    const double now = (double)++atc_jobs * 1e-3; /* the alarm's period is 1 ms, its first expiry at 1 ms */
+    /* ATC's clock: the alarm's schedule from the OIL file (first expiry, then every cycle, in counter ticks). */
+    const double now = (double)(OSALARMTIME_AtcAlarm + atc_jobs++ * OSCYCLETIME_AtcAlarm) * (double)OSTICKDURATION * 1e-9;
     const atc_inputs ai = {.engine_rpm = in.powertrain.engine_rpm,
                            .clutch_released = in.powertrain.clutch_released,
                            .throttle = in.driver.throttle};

@@ -1,7 +1,8 @@
 /* SCC: ATC and LKA bare metal on two vECUs (docs/adas-apps.md, "System configurations"); build with ROLE_ATC (ecu1)
  * or ROLE_LKA (ecu2). Everything happens in the CAN receive interrupt, the main loop only waits (WFI).
- *   ecu1 (ATC): RBS_Powertrain runs atc_step at the simulated time and sends ATC_Gear; RBS_Driver runs atc_step
- *     (new throttle), sends ATC_Gear when the command changed, and forwards lka_mode/lane_select in ATC_Status.
+ *   ecu1 (ATC): RBS_Driver updates the throttle and forwards lka_mode/lane_select in ATC_Status; RBS_Powertrain
+ *     (after RBS_Driver in a cycle) runs atc_step at the simulated time and sends ATC_Gear. Both frames go out once
+ *     per residual-bus cycle, adas.dbc's GenMsgCycleTime.
  *   ecu2 (LKA): RBS_LaneGeometry updates the LKA inputs, ATC_Status its mode and lane; RBS_LaneAngles (the last
  *     lane frame of a cycle) runs lka_step and sends LKA_Steering.
  * The mode therefore reaches the LKA through one inter-vECU CAN hop (RBS → ecu1 → ecu2). */
@@ -31,18 +32,14 @@ static void send(uint32_t id, unsigned dlc, const uint8_t data[8])
 static atc_params atc_p;
 static atc_state atc_s;
 static atc_inputs atc_in;
-static int gear_sent = -100;
 
 static double now_s(void) { return (double)sysctrl_time_ns() * 1e-9; }
 
-static void run_atc(int always_send)
+static void run_atc(void)
 {
-    const int gear = atc_step(&atc_p, &atc_s, &atc_in, now_s());
-    if (!always_send && gear == gear_sent) return;
-    const sc_atc_gear f = {gear};
+    const sc_atc_gear f = {atc_step(&atc_p, &atc_s, &atc_in, now_s())};
     uint8_t d[8];
     send(SC_ID_ATC_GEAR, sc_pack_atc_gear(&f, d), d);
-    gear_sent = gear;
 }
 
 static void on_frame(const struct can_msg* m)
@@ -54,13 +51,12 @@ static void on_frame(const struct can_msg* m)
         uint8_t d[8];
         send(SC_ID_ATC_STATUS, sc_pack_atc_status(&st, d), d);
         atc_in.throttle = r.throttle;
-        run_atc(0);
     } else if (m->id == SC_ID_RBS_POWERTRAIN) {
         sc_rbs_powertrain p;
         sc_unpack_rbs_powertrain(m->data, &p);
         atc_in.engine_rpm = p.engine_rpm;
         atc_in.clutch_released = p.clutch_released;
-        run_atc(1);
+        run_atc();
     }
 }
 
