@@ -77,8 +77,8 @@ TEST_P(FramePeriods, EveryFrameAtItsDbcCycle)
     const auto& pc = GetParam();
     temp_dir dir;
     const auto sc = pc.scenario.substr(pc.scenario.rfind('_') + 1);
-    const auto ssd = adas::test::scenario_for_build(fs::path(ADAS_TEST_SOURCE_DIR) / "scenarios" / (pc.scenario + ".ssd"),
-                                                    dir.path(), ADAS_TEST_FMU_DIR);
+    const auto source = fs::path(ADAS_TEST_SOURCE_DIR) / "scenarios" / (pc.scenario + ".ssd");
+    const auto ssd = adas::test::scenario_for_build(source, dir.path(), ADAS_TEST_FMU_DIR);
     const auto platform = adas::test::platform_for_build(sc, dir.path(), ADAS_TEST_SOURCE_DIR, ADAS_TEST_FIRMWARE_DIR);
     ASSERT_FALSE(platform.empty()) << "no ecu_apps/sc/" << sc << "/platform.json";
     const auto trace = dir.path() / "can0.log";
@@ -91,7 +91,8 @@ TEST_P(FramePeriods, EveryFrameAtItsDbcCycle)
     std::map<const dbc::message*, std::vector<std::int64_t>> ends; // per message: its frames' end times, µs
     for (const auto& f : read_candump(trace)) {
         const auto* m = adas_dbc().find(f.id, f.extended);
-        ASSERT_NE(m, nullptr) << "frame 0x" << std::hex << f.id << " at " << std::dec << f.at_us << " µs is not in adas.dbc";
+        ASSERT_NE(m, nullptr) << "frame 0x" << std::hex << f.id << std::dec << " at " << f.at_us
+                              << " µs is not in adas.dbc";
         ends[m].push_back(f.at_us);
     }
     ASSERT_FALSE(ends.empty()) << "empty CAN trace " << trace;
@@ -107,9 +108,9 @@ TEST_P(FramePeriods, EveryFrameAtItsDbcCycle)
         const auto cycles_after_first = (seconds * 1'000'000 - at.front()) / cycle_us;
         EXPECT_GE(static_cast<std::int64_t>(at.size()), cycles_after_first) << "frames missing";
         EXPECT_LE(static_cast<std::int64_t>(at.size()), cycles_after_first + 1) << "more frames than cycles";
-        // Each interval is one cycle; a frame's end moves with its stuff bits and with arbitration against the other
-        // frames of its cycle (each 0.1–0.3 ms at 500 kbit/s), so ±25 % of a 2 ms cycle; a frame sent twice in a cycle
-        // or every half cycle is far outside.
+        // Each interval is one cycle; a frame's end moves with its stuff bits and with arbitration against the
+        // other frames of its cycle (each 0.1–0.3 ms at 500 kbit/s), so ±25 % of a 2 ms cycle; a frame sent twice
+        // in a cycle or every half cycle is far outside.
         for (std::size_t i = 1; i < at.size(); ++i) {
             const auto d = at[i] - at[i - 1];
             EXPECT_GE(d, cycle_us * 3 / 4) << "frame " << i << " at " << at[i] << " µs follows the last one too soon";

@@ -6,10 +6,10 @@
  * ring and sets the event FrameEvent of the extended task Rx; Rx decodes them (sc_frames.h) into the shared signal
  * buffer under the resource Signals. ATC and LKA, activated by 2 ms cyclic alarms (adas.dbc's GenMsgCycleTime of
  * the frames they send), take a consistent copy of the buffer under the same resource, run atc_step()/lka_step()
- * and send ATC_Gear (+ ATC_Status) / LKA_Steering once per job. The alarms expire at 1, 3, 5 ms …: 1 ms after the
- * residual bus sent a cycle's frames, when they have arrived. Rx has the highest priority, so fresh frames are
- * decoded before the tasks run; the resource's ceiling is Rx's priority, so Rx cannot update the buffer while a
- * task copies it. Between jobs the OS idle loop sleeps (WFI). */
+ * and send ATC_Gear (+ ATC_Status) / LKA_Steering once per job. The alarms expire one tick after StartOS and then
+ * every 2 ms: just after the quantum boundary at which the frames the residual bus sent 1 ms before arrive. Rx
+ * has the highest priority, so fresh frames are decoded before the tasks run; the resource's ceiling is Rx's
+ * priority, so Rx cannot update the buffer while a task copies it. Between jobs the OS idle loop sleeps (WFI). */
 #include <stdint.h>
 
 #include "adas_apps/atc.h"
@@ -118,7 +118,8 @@ TASK(ATC)
     signal_buffer in;
     snapshot(&in);
     /* ATC's clock: the alarm's schedule from the OIL file (first expiry, then every cycle, in counter ticks). */
-    const double now = (double)(OSALARMTIME_AtcAlarm + atc_jobs++ * OSCYCLETIME_AtcAlarm) * (double)OSTICKDURATION * 1e-9;
+    const uint32_t tick = OSALARMTIME_AtcAlarm + atc_jobs++ * OSCYCLETIME_AtcAlarm;
+    const double now = (double)tick * (double)OSTICKDURATION * 1e-9;
     const atc_inputs ai = {.engine_rpm = in.powertrain.engine_rpm,
                            .clutch_released = in.powertrain.clutch_released,
                            .throttle = in.driver.throttle};
