@@ -28,7 +28,7 @@ target_link_libraries(adas_master PUBLIC adas_fmi adas_ssp Threads::Threads PRIV
 add_library(adas_live STATIC src/live_server.cpp src/live_view.cpp src/road_map.cpp)
 target_link_libraries(adas_live PUBLIC adas_master civetweb::civetweb PRIVATE pugixml::pugixml nlohmann_json::nlohmann_json)
 
-add_executable(adas-cosim cli/main.cpp cli/sweep.cpp cli/child_process.cpp cli/report.cpp cli/live.cpp)
+add_executable(adas-cosim cli/main.cpp cli/sweep.cpp cli/child_process.cpp cli/report.cpp cli/live.cpp cli/temp_root.cpp)
 target_link_libraries(adas-cosim PRIVATE adas_master adas_live CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(adas-cosim PRIVATE ADAS_SUMO_NETS_DIR="${PROJECT_BINARY_DIR}/sumo_nets")
 # The live view's page: build/share/adas-cosim/live links to fmi_master/live/www (an edited page counts at once).

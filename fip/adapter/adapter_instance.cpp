@@ -590,6 +590,7 @@ fmi2Status instance::lose_tool(const char* function, loss kind, const std::strin
         break;
     }
     case loss::garbage: msg += tool_label() + " broke the FIP protocol: " + what + "; it was stopped"; break;
+    case loss::local: msg += "the master could not wait for " + tool_label() + ": " + what + "; the tool was stopped"; break;
     }
     close_connection();
     if (process_ && !process_->ended()) process_->stop(milliseconds(200));
@@ -951,9 +952,9 @@ fmi2Status instance::do_step(double t, double h)
         try {
             if (!collector_) collector_ = step_collector::acquire();
             collector_->watch(this, conn_.fd(), step_deadline_);
-        } catch (const std::exception& e) {
+        } catch (const std::exception& e) { // nothing the tool did: the collector could not be set up here
             phase_ = phase::stepping;
-            return lose_tool("fmi2DoStep", loss::garbage, e.what());
+            return lose_tool("fmi2DoStep", loss::local, e.what());
         }
     } else if (config_.tune.async == async_mode::reader) {
         if (!reader_.joinable()) reader_ = std::thread([this] { reader_loop(); });

@@ -87,7 +87,7 @@ private:
     };
 
     /// A connection failure, time-out or protocol violation: the tool cannot be used any more.
-    enum class loss { timeout, closed, garbage };
+    enum class loss { timeout, closed, garbage, local }; ///< local: this process failed (out of descriptors…)
 
     instance(std::string name, const fmi2CallbackFunctions& callbacks, bool logging_on);
     void start(const std::string& guid, const std::string& resource_location);

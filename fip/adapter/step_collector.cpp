@@ -31,10 +31,13 @@ std::shared_ptr<step_collector> step_collector::acquire()
 step_collector::step_collector()
 {
     epoll_fd_ = ::epoll_create1(EPOLL_CLOEXEC);
+    if (epoll_fd_ < 0) throw_system_error("FIP adapter: cannot create the step collector's epoll instance", errno);
     wake_fd_ = ::eventfd(0, EFD_CLOEXEC | EFD_NONBLOCK);
-    if (epoll_fd_ < 0 || wake_fd_ < 0)
-        throw error(std::string("FIP adapter: cannot create the step collector's epoll/eventfd: ") +
-                    std::strerror(errno));
+    if (wake_fd_ < 0) {
+        const int err = errno;
+        ::close(epoll_fd_);
+        throw_system_error("FIP adapter: cannot create the step collector's eventfd", err);
+    }
     epoll_event ev{};
     ev.events = EPOLLIN;
     ev.data.ptr = nullptr; // nullptr = the stop signal

@@ -25,6 +25,7 @@
 #include "progress_bar.h"
 #include "report.h"
 #include "sweep.h"
+#include "temp_root.h"
 #include "validators.h"
 
 namespace fs = std::filesystem;
@@ -236,12 +237,15 @@ int main(int argc, char** argv)
     for (const auto& a : args) args_c.push_back(a.c_str());
     CLI11_PARSE(app, argc, args_c.data());
     try {
+        // Every temporary file of this process and its tools lives under one root, removed when main returns
+        // (also after an error or Ctrl-C); one left by a killed adas-cosim is removed here by the next.
+        const adas::cli::temp_root temporaries;
         if (*run) return run_command(ra);
         if (*sweep) return adas::cli::sweep_command(sa);
         if (*inspect) return inspect_command(fmu_path);
         if (*report) return adas::cli::report_command(rp);
     } catch (const std::exception& e) {
-        std::cerr << "adas-cosim: error: " << e.what() << "\n";
+        std::cerr << "adas-cosim: error: " << e.what() << adas::resource_hint(e.what()) << "\n";
         return g_cancel.load() ? 130 : 1;
     }
     return 0;

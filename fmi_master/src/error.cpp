@@ -1,6 +1,11 @@
 #include "adas/core/error.h"
 
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 
 namespace adas {
 
@@ -38,6 +43,63 @@ std::size_t utf8_length(std::string_view s, std::size_t i)
 }
 
 } // namespace
+
+namespace {
+
+/// "12" or "unlimited": the soft limit of `resource`.
+std::string limit_text(int resource)
+{
+    rlimit r{};
+    if (::getrlimit(resource, &r) != 0) return "?";
+    return r.rlim_cur == RLIM_INFINITY ? "unlimited" : std::to_string(r.rlim_cur);
+}
+
+} // namespace
+
+void throw_system_error(const std::string& what, int err)
+{
+    const std::string text = what + ": " + std::strerror(err);
+    const std::string who = std::string(program_invocation_short_name) + " (pid " + std::to_string(::getpid()) + ")";
+    switch (err) {
+    case EMFILE:
+        throw resource_error(text + " — " + who + " is out of file descriptors (its limit, ulimit -n, is " +
+                             limit_text(RLIMIT_NOFILE) + "): raise it, e.g. ulimit -n 4096");
+    case ENFILE:
+        throw resource_error(text + " — the system's table of open files is full (" + who +
+                             " could not open another): close programs or raise fs.file-max");
+    case ENOMEM: {
+        rlimit r{};
+        const bool limited = ::getrlimit(RLIMIT_AS, &r) == 0 && r.rlim_cur != RLIM_INFINITY;
+        throw resource_error(text + " — " + who + " is out of memory" +
+                             (limited ? " (its address-space limit, ulimit -v, is " + std::to_string(r.rlim_cur >> 10) +
+                                            " KiB): raise it or free memory"
+                                      : ": free memory"));
+    }
+    case EAGAIN:
+        throw resource_error(text + " — " + who + " could not get a process or thread (ulimit -u is " +
+                             limit_text(RLIMIT_NPROC) + "): raise it");
+    default: throw error(text);
+    }
+}
+
+std::string resource_hint(std::string_view message)
+{
+    if (message.find("ulimit") != std::string_view::npos) return {}; // the message says it already
+    const std::string who = std::string(program_invocation_short_name) + " and the tools it starts";
+    if (message.find(std::strerror(EMFILE)) != std::string_view::npos)
+        return "; out of file descriptors: the limit (ulimit -n) is " + limit_text(RLIMIT_NOFILE) + " for " + who +
+               ": raise it, e.g. ulimit -n 4096";
+    if (message.find(std::strerror(ENFILE)) != std::string_view::npos)
+        return "; the system's table of open files is full: close programs or raise fs.file-max";
+    if (message.find(std::strerror(ENOMEM)) != std::string_view::npos) {
+        rlimit r{};
+        if (::getrlimit(RLIMIT_AS, &r) == 0 && r.rlim_cur != RLIM_INFINITY)
+            return "; out of memory: the address-space limit (ulimit -v) is " + std::to_string(r.rlim_cur >> 10) +
+                   " KiB for " + who + ": raise it";
+        return "; out of memory: free memory";
+    }
+    return {};
+}
 
 std::string hex(std::uint64_t value, int digits)
 {

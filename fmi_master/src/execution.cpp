@@ -66,6 +66,13 @@ std::string variable_list(const fmi::model_description& md)
 
 using typed_value = scalar_value;
 
+/// The shortest text that reads back to `x` (1e-05, 0.02), for messages.
+std::string number_text(double x)
+{
+    char buf[32];
+    return std::string(buf, std::to_chars(buf, buf + sizeof buf, x).ptr);
+}
+
 /// Parses `text` as a start value of `var`; throws adas::error(where + ...) when it does not fit its type or its
 /// min/max. A Real must be finite unless the FMU's own start value for it is not (then it declares that it
 /// takes ±inf or NaN): "1e999" would otherwise run to the end with inf in the results and status ok.
@@ -75,16 +82,12 @@ typed_value parse_value(const std::string& where, const fmi::scalar_variable& va
     const char* b = text.c_str();
     char* e = nullptr;
     auto check_bounds = [&](double x) {
-        auto bound = [](double y) {
-            char buf[32];
-            return std::string(buf, std::to_chars(buf, buf + sizeof buf, y).ptr); // shortest exact form
-        };
         if (var.min && x < *var.min)
-            throw error(where + ": " + text + " is below the variable's min " + bound(*var.min) + " (its range is [" +
-                        bound(*var.min) + ", " + (var.max ? bound(*var.max) : "inf") + "])");
+            throw error(where + ": " + text + " is below the variable's min " + number_text(*var.min) + " (its range is [" +
+                        number_text(*var.min) + ", " + (var.max ? number_text(*var.max) : "inf") + "])");
         if (var.max && x > *var.max)
-            throw error(where + ": " + text + " is above the variable's max " + bound(*var.max) + " (its range is [" +
-                        (var.min ? bound(*var.min) : "-inf") + ", " + bound(*var.max) + "])");
+            throw error(where + ": " + text + " is above the variable's max " + number_text(*var.max) + " (its range is [" +
+                        (var.min ? number_text(*var.min) : "-inf") + ", " + number_text(*var.max) + "])");
     };
     switch (fmi::transport_type(var.type)) {
     case var_type::real: {
@@ -251,6 +254,18 @@ void execution::build(const ssp::system_structure& system)
     stop_ = at_seconds(stop);
     sys_.stop = stop_;
     if (stop_ < sys_.start) throw error(ssd + ": stop time " + std::to_string(stop) + " s is before the start time");
+    // A run shorter than one step of a component would hand it a first step shorter than its own (SUMO's
+    // step_length, say), which the tool refuses with a message about its stepMultiple instead of the stop time.
+    for (const auto& s : sys_.slaves) {
+        const sim_duration full = sys_.base_step * s.step_multiple;
+        if (stop_ > sys_.start && stop_ - sys_.start < full) {
+            const auto sec = [](sim_duration d) { return number_text(to_seconds(d)); };
+            throw error(ssd + ": the run (" + sec(stop_ - sys_.start) + " s) is shorter than one step of component '" +
+                        s.name + "' (" + sec(full) + " s = stepMultiple " + std::to_string(s.step_multiple) +
+                        " x base step " + sec(sys_.base_step) + " s): give a stop time of at least " +
+                        sec(sys_.start.time_since_epoch() + full) + " s");
+        }
+    }
 
     // Connections.
     for (const auto& con : system.connections) {

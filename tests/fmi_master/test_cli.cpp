@@ -1,8 +1,12 @@
 // End to end through the real adas-cosim binary: run, inspect, exit codes, files left behind.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <chrono>
+#include <csignal>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 #include <nlohmann/json.hpp>
 
@@ -231,6 +235,25 @@ TEST(Cli, NumericOptionsSayWhatToWrite)
     EXPECT_NE(r.output.find("longer than simulated time can count"), std::string::npos) << r.output;
 }
 
+TEST(Cli, AStopShorterThanAComponentsStepSaysSo)
+{
+    // --stop 0.01 with a component stepping every 20 ms used to fail in the tool with a message about its
+    // stepMultiple; the master now names the stop time and the step it has to cover (issue 21, finding 6).
+    temp_dir d;
+    ssd_builder b;
+    b.component("clock", "clock").component("slow", "gain", 10);
+    b.base_step = "0.002";
+    const auto ssd = b.write(d);
+    auto r = run_command(cosim() + " run " + ssd.string() + " --stop 0.01 --out " + (d / "o").string() + " -q");
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("the run (0.01 s) is shorter than one step of component 'slow' (0.02 s = stepMultiple 10 x "
+                            "base step 0.002 s): give a stop time of at least 0.02 s"),
+              std::string::npos)
+        << r.output;
+    r = run_command(cosim() + " run " + ssd.string() + " --stop 0.02 --out " + (d / "o").string() + " -q");
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+}
+
 TEST(Cli, ProgressLinesWhenStderrIsNotATerminal)
 {
     // A log file (here a pipe) gets a plain progress line every --progress seconds instead of silence; the run is
@@ -292,6 +315,107 @@ TEST(Cli, FmuPathsAreRelativeToTheScenarioAndAMissingOneNamesTheScenarioLine)
     const std::string expected = bad_ssd.string() + ":11: component 'h': " + (d / "fmus" / "missing.fmu").string() +
                                  ": no such file or directory";
     EXPECT_NE(bad.output.find(expected), std::string::npos) << "expected: " << expected << "\n" << bad.output;
+}
+
+namespace {
+
+/// What is in `dir` (names only), sorted.
+std::vector<std::string> entries(const std::filesystem::path& dir)
+{
+    std::vector<std::string> names;
+    for (const auto& e : std::filesystem::directory_iterator(dir)) names.push_back(e.path().filename().string());
+    std::sort(names.begin(), names.end());
+    return names;
+}
+
+std::string joined(const std::vector<std::string>& v)
+{
+    std::string s;
+    for (const auto& x : v) s += x + " ";
+    return s;
+}
+
+} // namespace
+
+TEST(Cli, NoTemporaryDirectoryRemainsAfterAFailedRun)
+{
+    // The unpacked FMUs and the FIP tool's socket directory (mass.fmu) live under the run's root in TMPDIR,
+    // removed on the error path too; they used to stay behind (7 after one kill, 103 MB over a dozen runs).
+    temp_dir d;
+    std::filesystem::create_directories(d / "tmp");
+    ssd_builder b;
+    b.component("mass", "mass").component("bad", "failer", 1, {{"fail_at", "0.05"}});
+    b.stop = 0.1;
+    const auto ssd = b.write(d);
+    auto r = run_command("TMPDIR=" + (d / "tmp").string() + " " + cosim() + " run " + ssd.string() + " --out " +
+                         (d / "o").string() + " -q");
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("fmi2DoStep"), std::string::npos) << r.output;
+    EXPECT_TRUE(entries(d / "tmp").empty()) << joined(entries(d / "tmp"));
+}
+
+TEST(Cli, TheNextRunRemovesWhatAKilledMasterLeft)
+{
+    temp_dir d;
+    std::filesystem::create_directories(d / "tmp");
+    ssd_builder b;
+    b.component("mass", "mass").component("clock", "clock");
+    b.stop = 600;
+    const auto ssd = b.write(d);
+    const std::string env = "TMPDIR=" + (d / "tmp").string() + " ";
+    // A paced run in the background, killed with SIGKILL once its root and the tool's directory exist.
+    auto started = run_command("sh -c '" + env + "exec " + cosim() + " run " + ssd.string() + " --realtime --out " +
+                               (d / "long").string() + " -q > " + (d / "long.log").string() + " 2>&1 & echo $!'");
+    const pid_t pid = static_cast<pid_t>(std::stol(started.output));
+    auto root_with_tool = [&] {
+        for (const auto& e : std::filesystem::directory_iterator(d / "tmp"))
+            for (const auto& inner : std::filesystem::directory_iterator(e.path()))
+                if (inner.path().filename().string().rfind("fip-", 0) == 0) return true;
+        return false;
+    };
+    bool seen = false;
+    for (int i = 0; i < 1000 && !seen; ++i) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+        std::error_code ec;
+        seen = std::filesystem::exists(d / "long" / "results.csv", ec) && root_with_tool();
+    }
+    ::kill(pid, SIGKILL);
+    ASSERT_TRUE(seen) << "the run never started: " << joined(entries(d / "tmp"));
+    for (int i = 0; i < 500 && ::kill(pid, 0) == 0 && std::filesystem::exists("/proc/" + std::to_string(pid) + "/exe"); ++i)
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    ASSERT_EQ(entries(d / "tmp").size(), 1u) << "the killed run's root is left: " << joined(entries(d / "tmp"));
+    EXPECT_EQ(entries(d / "tmp").front().rfind("adas-run-" + std::to_string(pid) + "-", 0), 0u) << joined(entries(d / "tmp"));
+
+    auto r = run_command(env + cosim() + " run " + clock_system(d, 0.1).string() + " --out " + (d / "o").string() + " -q");
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_TRUE(entries(d / "tmp").empty()) << joined(entries(d / "tmp"));
+}
+
+TEST(Cli, OutOfDescriptorsIsReportedAsSuchNotAsTheToolsFault)
+{
+    // With very few file descriptors the master's own epoll/eventfd failed and was reported as "the tool 'mass'
+    // broke the FIP protocol". Whatever limit: a run either works or says the master is out of descriptors.
+    temp_dir d;
+    ssd_builder b;
+    b.component("mass", "mass").component("clock", "clock");
+    b.stop = 0.05;
+    const auto ssd = b.write(d);
+    int failed = 0;
+    for (int n = 6; n <= 24; n += 2) {
+        auto r = run_command("sh -c 'ulimit -n " + std::to_string(n) + "; exec " + cosim() + " run " + ssd.string() +
+                             " --out " + (d / "o").string() + " -q'");
+        EXPECT_EQ(r.output.find("broke the FIP protocol"), std::string::npos) << "ulimit -n " << n << "\n" << r.output;
+        if (r.exit_code == 0) continue;
+        ++failed;
+        EXPECT_EQ(r.exit_code, 1) << "ulimit -n " << n << "\n" << r.output;
+        // The master's own failure says "(its limit, ulimit -n, is N)", any other the hint at its last line.
+        EXPECT_TRUE(r.output.find("out of file descriptors (its limit, ulimit -n, is " + std::to_string(n) + ")") !=
+                        std::string::npos ||
+                    r.output.find("out of file descriptors: the limit (ulimit -n) is " + std::to_string(n)) !=
+                        std::string::npos)
+            << "ulimit -n " << n << "\n" << r.output;
+    }
+    EXPECT_GT(failed, 0) << "no limit was low enough to fail: the test checks nothing";
 }
 
 TEST(Cli, InspectPrintsTheVariables)

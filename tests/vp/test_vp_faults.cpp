@@ -224,6 +224,21 @@ TEST_F(VpFaults, AFileSizeLimitIsAWriteErrorNotSigxfsz)
     EXPECT_NE(r.output.find("cannot write the statistics file " + (d / "s.json").string()), std::string::npos) << r.output;
 }
 
+TEST_F(VpFaults, AnAddressSpaceLimitTooLowForTheCpuNamesMemory)
+{
+    // libunicorn 2.0.1 needs about 1.1 GB per vECU; under ulimit -v 1000000 it used to print "Could not allocate
+    // dynamic translator buffer" and exit, nothing saying that memory was the cause.
+    const auto r = run_command("sh -c 'ulimit -v 1000000; exec " + vp_run() + " -q --time 10ms " + fw("hello") + "'");
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("ecu0: cannot reserve libunicorn's 1 GiB translation buffer"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("out of memory (its address-space limit, ulimit -v, is 1000000 KiB)"), std::string::npos)
+        << r.output;
+    EXPECT_EQ(r.output.find("Could not allocate dynamic translator buffer"), std::string::npos) << r.output;
+    // With room for one vECU it runs.
+    const auto ok = run_command("sh -c 'ulimit -v 1400000; exec " + vp_run() + " -q --time 10ms " + fw("hello") + "'");
+    EXPECT_EQ(ok.exit_code, 0) << ok.output;
+}
+
 TEST_F(VpFaults, ACanTraceThatCannotBeWrittenStopsTheCoSimulationWithCompleteRows)
 {
     adas::vp::test::temp_dir d;

@@ -229,7 +229,8 @@ void traffic_simulation::step(sim_duration h, const ego_input& ego)
     if (h <= sim_duration::zero() || h % dt != sim_duration::zero())
         throw adas::error("traffic step of " + number(to_seconds(h)) + " s is not a multiple of the SUMO step_length " +
                           number(to_seconds(dt)) + " s (set the traffic component's stepMultiple so that it steps "
-                          "every step_length, e.g. stepMultiple=10 at a 2 ms base step and 20 ms step_length)");
+                          "every step_length, e.g. stepMultiple=10 at a 2 ms base step and 20 ms step_length; a stop time that "
+                          "is not a multiple of step_length also shortens the last step)");
     const auto n = h / dt;
     for (std::int64_t k = 1; k <= n; ++k) {
         if (options_.ego) {

@@ -201,7 +201,7 @@ int main(int argc, char** argv)
         return status;
     } catch (const std::exception& e) {
         std::fflush(stdout);
-        std::fprintf(stderr, "vp-run: error: %s\n", e.what());
+        std::fprintf(stderr, "vp-run: error: %s%s\n", e.what(), adas::resource_hint(e.what()).c_str());
         return g_interrupted.load() ? 130 : 1;
     }
 }

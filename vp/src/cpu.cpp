@@ -1,6 +1,9 @@
 #include "adas/vp/cpu.h"
 
+#include <sys/mman.h>
 #include <unicorn/unicorn.h>
+
+#include <cerrno>
 
 #include <chrono>
 #include <cstdio>
@@ -38,6 +41,27 @@ std::string hex(std::uint64_t v)
     char buf[24];
     std::snprintf(buf, sizeof buf, "0x%08llx", static_cast<unsigned long long>(v));
     return buf;
+}
+
+/// libunicorn 2.0.1 reserves a 1 GiB translation buffer when it first needs the CPU and, if that fails (under an
+/// address-space limit, ulimit -v), prints "Could not allocate dynamic translator buffer" and exits the process.
+/// Reserving the same span first (no memory is committed) turns that into an error that says why.
+constexpr std::size_t translation_buffer_bytes = std::size_t{1} << 30;
+
+void reserve_translation_buffer_or_throw(const std::string& vecu)
+{
+    void* p = ::mmap(nullptr, translation_buffer_bytes, PROT_NONE, MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE, -1, 0);
+    if (p != MAP_FAILED) {
+        ::munmap(p, translation_buffer_bytes);
+        return;
+    }
+    const int err = errno;
+    try {
+        throw_system_error(vecu + ": cannot reserve libunicorn's 1 GiB translation buffer", err);
+    } catch (const resource_error& e) {
+        throw resource_error(std::string(e.what()) + "; each vECU needs about 1.1 GB of address space with "
+                             "libunicorn 2.0.1 (docs/vp.md \"Memory the host needs\")");
+    }
 }
 
 uc_arm_cp_reg cp15(std::uint32_t crn, std::uint32_t crm, std::uint32_t opc1, std::uint32_t opc2)
@@ -136,6 +160,7 @@ cpu::cpu(sc_core::sc_module_name name, vecu_context& ctx, const cpu_config& conf
     : sc_core::sc_module(name), bus("bus"), ctx_(ctx), config_(config), keeper_(config.clock_hz),
       block_cache_(block_cache_size)
 {
+    reserve_translation_buffer_or_throw(ctx_.name());
     check(uc_open(UC_ARCH_ARM, UC_MODE_ARM, &uc_), "uc_open");
     check(uc_ctl_set_cpu_model(uc_, UC_CPU_ARM_CORTEX_A15), "selecting the Cortex-A15 model");
     uc_hook h;
