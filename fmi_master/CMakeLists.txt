@@ -25,7 +25,7 @@ add_library(adas_master STATIC
 target_link_libraries(adas_master PUBLIC adas_fmi adas_ssp Threads::Threads PRIVATE nlohmann_json::nlohmann_json)
 
 # adas_live: the browser live view (civetweb HTTP + WebSocket server, the frame observer, the road map); docs/live.md.
-add_library(adas_live STATIC src/live_server.cpp src/live_view.cpp src/road_map.cpp)
+add_library(adas_live STATIC src/allowed_hosts.cpp src/live_server.cpp src/live_view.cpp src/road_map.cpp)
 target_link_libraries(adas_live PUBLIC adas_master civetweb::civetweb PRIVATE pugixml::pugixml nlohmann_json::nlohmann_json)
 
 add_executable(adas-cosim cli/main.cpp cli/sweep.cpp cli/child_process.cpp cli/report.cpp cli/live.cpp)
