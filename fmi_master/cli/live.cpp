@@ -5,6 +5,7 @@
 #include <chrono>
 #include <filesystem>
 #include <iostream>
+#include <random>
 #include <thread>
 
 #include "adas/core/error.h"
@@ -25,6 +26,17 @@ fs::path find_assets()
     const auto installed = exe.parent_path().parent_path() / "share" / "adas-cosim" / "live";
     if (!ec && fs::exists(installed / "index.html")) return installed;
     return fs::path(ADAS_SOURCE_DIR) / "fmi_master" / "live" / "www";
+}
+
+/// 128 random bits in hex (std::random_device reads the kernel's random source on Linux).
+std::string random_token()
+{
+    std::random_device rd;
+    static constexpr char hex[] = "0123456789abcdef";
+    std::string out;
+    for (int i = 0; i < 4; ++i)
+        for (auto v = rd(), k = 0u; k < 8; ++k, v >>= 4) out += hex[v & 0xf];
+    return out;
 }
 
 } // namespace
@@ -49,6 +61,9 @@ void add_live_options(CLI::App* run, live_args& args)
     run->add_option("--live-linger", args.linger,
                     "With --live: seconds the page stays served after the run while a browser is connected (default 2)")
         ->check(CLI::Range(0.0, 3600.0));
+    run->add_flag("--live-token", args.token,
+                  "With --live: the page's data and WebSocket need a random token of this run, part of the printed URL "
+                  "(keeps other users of this machine out; docs/live.md)");
 }
 
 std::vector<std::string> live_port_default(int argc, const char* const* argv)
@@ -106,6 +121,7 @@ live_session::live_session(const live_args& args, const ssp::system_structure& s
     so.address = args.address;
     so.port = args.port;
     so.assets = find_assets();
+    if (args.token) so.token = random_token();
     server_ = std::make_unique<live::live_server>(so, [this](const std::string& m) { control_.handle(m); });
 
     const fs::path net = args.net.empty() ? live::find_road_network(system, params, ADAS_SUMO_NETS_DIR) : fs::path(args.net);
@@ -124,6 +140,24 @@ live_session::live_session(const live_args& args, const ssp::system_structure& s
     if (args.paused) control_.handle(R"({"cmd":"pause"})");
     std::cout << "adas-cosim: live view at " << server_->url() << std::endl;
     if (args.paused) std::cout << "adas-cosim: paused until Resume (or space) on the page" << std::endl;
+}
+
+std::unique_ptr<live_session> start_live_session(const live_args& args, const ssp::system_structure& system,
+                                                 const std::vector<std::string>& params, master::execution& ex,
+                                                 master::realtime_pacer& pacer, const std::atomic<bool>* cancel,
+                                                 master::run_summary& summary)
+{
+    try {
+        return std::make_unique<live_session>(args, system, params, ex, pacer, cancel);
+    } catch (const std::exception& e) {
+        summary.started(ex);
+        try {
+            summary.finished(ex, e.what());
+        } catch (const std::exception&) {
+            // the summary cannot be written: the live view's error is the one to report
+        }
+        throw;
+    }
 }
 
 void live_session::linger(const std::atomic<bool>* cancel)

@@ -10,6 +10,7 @@
 #include "adas/live/live_view.h"
 #include "adas/master/execution.h"
 #include "adas/master/realtime_pacer.h"
+#include "adas/master/run_summary.h"
 #include "adas/ssp/system_structure.h"
 
 namespace adas::cli {
@@ -26,11 +27,12 @@ struct live_args {
     std::vector<std::string> local_signals; ///< locals the page shows (vp.fmu's ecuN_mips/idle), found by live_parameters()
     bool paused = false;                ///< --live-paused: start paused (the page's Resume starts the run)
     double linger = 2;                  ///< --live-linger: seconds the server stays up after the run while a page is connected
+    bool token = false;                 ///< --live-token: the page's data and WebSocket need the printed URL's token
     bool enabled() const { return port >= 0; }
 };
 
-/// Adds --live [PORT], --live-address, --live-net, --live-fps, --live-drive, --live-paused and --live-linger to the
-/// run subcommand.
+/// Adds --live [PORT], --live-address, --live-net, --live-fps, --live-drive, --live-paused, --live-linger and
+/// --live-token to the run subcommand.
 void add_live_options(CLI::App* run, live_args& args);
 
 /// Start values the live view needs: every component whose FMU has `vehicle_states_period` (traffic.fmu) refreshes
@@ -58,6 +60,13 @@ private:
     std::unique_ptr<live::live_server> server_;
     std::unique_ptr<live::live_view> view_;
 };
+
+/// Starts the live session; when that fails (the port is taken), `summary` records the error (status "error" in
+/// summary.json) before it is thrown on, as for a run that failed.
+std::unique_ptr<live_session> start_live_session(const live_args& args, const ssp::system_structure& system,
+                                                 const std::vector<std::string>& params, master::execution& ex,
+                                                 master::realtime_pacer& pacer, const std::atomic<bool>* cancel,
+                                                 master::run_summary& summary);
 
 /// `--live PATH` means `--live=8080 PATH`: CLI11 would take a following argument as the optional port (and then
 /// reject it), so a `--live` whose next argument is not a port number gets the default port written out. Returns

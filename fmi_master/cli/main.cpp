@@ -112,7 +112,7 @@ int run_command(run_args& a)
     adas::cli::progress_bar progress;
     std::vector<adas::master::observer*> observers{&csv};
     std::unique_ptr<adas::cli::live_session> live;
-    if (a.live.enabled()) live = std::make_unique<adas::cli::live_session>(a.live, system, opt.parameters, ex, pacer, &g_cancel);
+    if (a.live.enabled()) live = adas::cli::start_live_session(a.live, system, opt.parameters, ex, pacer, &g_cancel, summary);
     if (live) observers.push_back(live->observer()); // before the pacer: a pause holds the run before pacing
     if (a.realtime || live) observers.push_back(&pacer);
     if (!a.quiet && isatty(STDERR_FILENO)) observers.push_back(&progress);

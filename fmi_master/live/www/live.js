@@ -180,8 +180,12 @@ function updatePanel() {
 
 // ---- connection and controls -----------------------------------------------------------------------------------
 function send(msg) { if (ws && ws.readyState === WebSocket.OPEN) ws.send(JSON.stringify(msg)); }
+// adas-cosim run --live-token prints the page's URL with ?token=…; the data and the WebSocket need it too.
+const token = new URLSearchParams(location.search).get('token');
+const query = token ? `?token=${encodeURIComponent(token)}` : '';
+let opened = false;
 function connect() {
-  ws = new WebSocket(`ws://${location.host}/ws`);
+  ws = new WebSocket(`ws://${location.host}/ws${query}`);
   ws.onmessage = (e) => {
     frame = JSON.parse(e.data);
     const now = performance.now(); frameTimes.push(now);
@@ -192,8 +196,11 @@ function connect() {
     updatePanel();
   };
   ws.onerror = () => console.log('live: WebSocket error');
-  ws.onopen = () => console.log('live: WebSocket open');
-  ws.onclose = () => { $('state').textContent = frame && frame.state !== 'running' ? frame.state + ' (disconnected)' : 'disconnected'; };
+  ws.onopen = () => { opened = true; console.log('live: WebSocket open'); };
+  ws.onclose = () => {
+    $('state').textContent = !opened ? 'not connected (run over, or refused: open the URL adas-cosim printed)'
+      : frame && frame.state !== 'running' ? frame.state + ' (disconnected)' : 'disconnected';
+  };
 }
 // ---- interactive driving (adas-cosim run ... --live --live-drive) ------------------------------------------------
 // Keys held ramp the controls; the gear shifts automatically by engine speed. Sent every 40 ms while driving.
@@ -240,7 +247,7 @@ window.addEventListener('mouseup', () => { drag = null; });
 window.addEventListener('mousemove', (e) => { if (!drag) return; centre = [centre[0] - (e.clientX - drag[0]) / scale, centre[1] + (e.clientY - drag[1]) / scale]; drag = [e.clientX, e.clientY]; });
 window.addEventListener('keydown', (e) => { if (e.key === ' ') { e.preventDefault(); $('pause').click(); } });
 
-fetch('net.json').then((r) => r.json()).then((n) => {
+fetch('net.json' + query).then((r) => r.json()).then((n) => {
   net = n;
   if (!frame) { const b = n.bounds; centre = [(b[0] + b[2]) / 2, (b[1] + b[3]) / 2]; }
 }).finally(connect);
