@@ -1,6 +1,10 @@
 // End to end through the real adas-cosim binary: run, inspect, exit codes, files left behind.
 #include <gtest/gtest.h>
 
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
 #include <fstream>
 #include <sstream>
 
@@ -237,6 +241,36 @@ TEST(Cli, RealtimePacingTakesAtLeastTheSimulatedTime)
     // Pacing sleeps until wall time reaches simulated time: the wall time cannot be shorter.
     EXPECT_GE(s["wall_s"].get<double>(), 0.29);
     EXPECT_TRUE(s.contains("realtime_overruns"));
+}
+
+TEST(Cli, LiveOnATakenPortExitsWithTheErrorInTheSummary)
+{
+    // The port is taken by a socket of this test (loopback, a port the system picked).
+    const int taken = ::socket(AF_INET, SOCK_STREAM, 0);
+    ASSERT_GE(taken, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    socklen_t len = sizeof a;
+    ASSERT_EQ(::bind(taken, reinterpret_cast<const sockaddr*>(&a), sizeof a), 0);
+    ASSERT_EQ(::listen(taken, 1), 0);
+    ASSERT_EQ(::getsockname(taken, reinterpret_cast<sockaddr*>(&a), &len), 0);
+    const int port = ntohs(a.sin_port);
+
+    temp_dir d;
+    ssd_builder b;
+    b.component("g", "gain");
+    const auto ssd = b.write(d, "g.ssd");
+    const auto r = run_command(cosim() + " run " + ssd.string() + " --stop 0.01 --live " + std::to_string(port) +
+                               " --out " + (d / "o").string());
+    ::close(taken);
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("--live 0"), std::string::npos) << r.output; // says what to do
+    ASSERT_TRUE(std::filesystem::exists(d / "o" / "summary.json")) << r.output;
+    const auto s = read_json(d / "o" / "summary.json");
+    EXPECT_EQ(s["status"], "error");
+    EXPECT_NE(s.value("error", "").find(std::to_string(port)), std::string::npos) << s.dump();
+    EXPECT_EQ(s["steps"], 0);
 }
 
 TEST(Cli, LiveWithoutAPortBeforeTheSystemFileTakesTheDefaultPort)
