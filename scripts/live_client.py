@@ -4,6 +4,10 @@ road map and the frame stream, optionally pauses and resumes, and prints a JSON 
 
     scripts/live_client.py --run build/bin/adas-cosim scenarios/city_driver.ssd --stop 3 --out /tmp/x
     scripts/live_client.py --url http://127.0.0.1:8080/ --frames 100
+    scripts/live_client.py --refusals --token --run build/bin/adas-cosim scenarios/city_driver.ssd --stop 3 --out /tmp/x
+
+--refusals checks that a foreign Host and a foreign Origin are refused (403), --token runs with --live-token and
+checks that the data and the WebSocket need the printed URL's token (docs/live.md "Security").
 
 Exit status 0 when every check passed; the summary's "failures" lists those that did not. Standard library only.
 """
@@ -12,29 +16,36 @@ import base64
 import json
 import os
 import socket
+import http.client
 import struct
 import subprocess
 import sys
 import time
+import urllib.error
+import urllib.parse
 import urllib.request
 
 
 class WebSocket:
     """RFC 6455 text frames over a plain socket: enough for the live view."""
 
-    def __init__(self, host, port, path="/ws", timeout=20.0):
+    def __init__(self, host, port, path="/ws", timeout=20.0, headers=None):
         self.sock = socket.create_connection((host, port), timeout=timeout)
         key = base64.b64encode(os.urandom(16)).decode()
-        self.sock.sendall((f"GET {path} HTTP/1.1\r\nHost: {host}:{port}\r\nUpgrade: websocket\r\n"
-                           f"Connection: Upgrade\r\nSec-WebSocket-Key: {key}\r\nSec-WebSocket-Version: 13\r\n\r\n").encode())
+        host_header = (headers or {}).get("Host", f"{host}:{port}")
+        extra = "".join(f"{k}: {v}\r\n" for k, v in (headers or {}).items() if k != "Host")
+        self.sock.sendall((f"GET {path} HTTP/1.1\r\nHost: {host_header}\r\nUpgrade: websocket\r\n"
+                           f"Connection: Upgrade\r\nSec-WebSocket-Key: {key}\r\nSec-WebSocket-Version: 13\r\n"
+                           f"{extra}\r\n").encode())
         head = b""
         while b"\r\n\r\n" not in head:
             chunk = self.sock.recv(1)
             if not chunk:
                 raise ConnectionError("the server closed the connection during the WebSocket handshake")
             head += chunk
-        if b" 101 " not in head.split(b"\r\n")[0]:
-            raise ConnectionError("WebSocket handshake refused: " + head.split(b"\r\n")[0].decode())
+        self.status = head.split(b"\r\n")[0].decode()
+        if " 101 " not in self.status:
+            raise ConnectionError("WebSocket handshake refused: " + self.status)
 
     def _read(self, n):
         out = b""
@@ -82,12 +93,56 @@ class WebSocket:
         self.sock.sendall(head + mask + bytes(c ^ mask[i % 4] for i, c in enumerate(data)))
 
 
+def http_status(host, port, path, headers):
+    c = http.client.HTTPConnection(host, port, timeout=10)
+    c.putrequest("GET", path, skip_host="Host" in headers)
+    for k, v in headers.items():
+        c.putheader(k, v)
+    c.endheaders()
+    status = c.getresponse().status
+    c.close()
+    return status
+
+
+def ws_status(host, port, path, headers):
+    try:
+        ws = WebSocket(host, port, path, timeout=10, headers=headers)
+        ws.sock.close()
+        return 101
+    except ConnectionError as e:
+        return int(str(e).split(" ")[-2]) if "HTTP/1" in str(e) else 0
+
+
+def refusals(host, port, query, foreign, token, failures):
+    """What other web pages (foreign Host, Origin) and requests without the token get: each must be 403."""
+    checks = []
+    if foreign:
+        checks += [("net.json, Host evil.example", http_status(host, port, "/net.json" + query,
+                                                              {"Host": f"evil.example:{port}"})),
+                   ("WebSocket, Origin http://evil.example", ws_status(host, port, "/ws" + query,
+                                                                      {"Origin": "http://evil.example"})),
+                   ("WebSocket, Host evil.example", ws_status(host, port, "/ws" + query,
+                                                             {"Host": f"evil.example:{port}"}))]
+    if token:
+        checks += [("net.json without the token", http_status(host, port, "/net.json", {})),
+                   ("WebSocket without the token", ws_status(host, port, "/ws", {}))]
+    for what, status in checks:
+        if status != 403:
+            failures.append(f"{what}: status {status}, not 403")
+    # The page's own origin still works.
+    if ws_status(host, port, "/ws" + query, {"Origin": f"http://{host}:{port}"}) != 101:
+        failures.append("the page's own origin was refused")
+    return len(checks)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--run", nargs=argparse.REMAINDER, help="adas-cosim SYSTEM [options]: run it with --live 0 -q")
     ap.add_argument("--url", help="connect to a live view that is already running")
     ap.add_argument("--frames", type=int, default=0, help="stop after this many frames (default: until the run ends)")
     ap.add_argument("--pause", action="store_true", help="pause after the first frames, check the time holds, resume")
+    ap.add_argument("--refusals", action="store_true", help="check that a foreign Host and Origin are refused (403)")
+    ap.add_argument("--token", action="store_true", help="run with --live-token; check that the token is needed")
     a = ap.parse_args()
     if bool(a.run) == bool(a.url):
         ap.error("give --run ... or --url")
@@ -95,7 +150,9 @@ def main():
     proc = None
     url = a.url
     if a.run:
-        proc = subprocess.Popen([a.run[0], "run"] + a.run[1:] + ["--live", "0", "-q"], stdout=subprocess.PIPE, text=True)
+        extra = ["--live-token"] if a.token else []
+        proc = subprocess.Popen([a.run[0], "run"] + a.run[1:] + ["--live", "0", "-q"] + extra, stdout=subprocess.PIPE,
+                                text=True)
         for line in proc.stdout:
             if "live view at " in line:
                 url = line.split("live view at ", 1)[1].strip()
@@ -103,23 +160,29 @@ def main():
         if not url:
             print(json.dumps({"failures": ["adas-cosim printed no live view URL"], "exit": proc.wait()}))
             return 1
-    host_port = url.split("//", 1)[1].strip("/")
-    host, port = host_port.rsplit(":", 1)
+    parts = urllib.parse.urlsplit(url)
+    host, port = parts.hostname, parts.port
+    base = f"http://{parts.netloc}/"
+    query = "?" + parts.query if parts.query else ""
 
     failures = []
     summary = {"url": url}
+    if a.token and "token=" not in query:
+        failures.append("--live-token printed no URL with a token")
     page = urllib.request.urlopen(url, timeout=10).read().decode()
     if "live.js" not in page:
         failures.append("the page does not load live.js")
     for asset in ("live.js", "live.css"):
-        if urllib.request.urlopen(url + asset, timeout=10).status != 200:
+        if urllib.request.urlopen(base + asset, timeout=10).status != 200:
             failures.append(asset + " not served")
-    net = json.loads(urllib.request.urlopen(url + "net.json", timeout=10).read())
+    net = json.loads(urllib.request.urlopen(base + "net.json" + query, timeout=10).read())
+    if a.refusals or a.token:
+        summary["refused"] = refusals(host, port, query, a.refusals, a.token, failures)
     summary["lanes"] = len(net["lanes"])
     summary["junctions"] = len(net["junctions"])
     summary["signals"] = len(net.get("signals", []))
 
-    ws = WebSocket(host, int(port))
+    ws = WebSocket(host, int(port), "/ws" + query)
     frames = []
     first_wall = None
     paused_times = []

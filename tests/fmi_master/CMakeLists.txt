@@ -32,11 +32,12 @@ endif()
 # The live view's server, controls and observer (civetweb's client in the test); docs/live.md.
 adas_master_test(test_live_server test_live_server.cpp)
 target_link_libraries(test_live_server PRIVATE adas_live civetweb::civetweb nlohmann_json::nlohmann_json)
-# A real 3 s city drive with --live 0, paced at real time, checked by scripts/live_client.py: the page, net.json,
+# A real 3 s city drive with --live 0 --live-token, paced at real time, checked by scripts/live_client.py: the page, net.json,
 # frames with the ego's signals and SUMO's vehicles, a pause that holds the simulated time, resume.
+# Also a foreign Host or Origin and a missing token refused with 403 (--refusals --token; docs/live.md "Security").
 if(TARGET traffic_fmu AND TARGET vehicle_fmu AND TARGET driver_fmu)
   add_test(NAME live_city_driver
-    COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/live_client.py --pause
+    COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/live_client.py --pause --refusals --token
             --run $<TARGET_FILE:adas-cosim> scenarios/city_driver.ssd --stop 3 --out ${CMAKE_CURRENT_BINARY_DIR}/live_city_driver
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(live_city_driver PROPERTIES TIMEOUT 120)
