@@ -599,7 +599,9 @@ TEST(LiveServer, AViewerThatNeverReadsDoesNotStopAnotherAndIsClosed)
     ASSERT_EQ(stuck.status(), 101);
     raw_viewer reader(port, host);
     ASSERT_EQ(reader.status(), 101);
-    ASSERT_EQ(connected_clients(server), 2u);
+    // A viewer counts once its ready handler has run, just after the handshake's answer.
+    for (int i = 0; i < 2000 && server.clients() < 2; ++i) std::this_thread::sleep_for(5ms);
+    ASSERT_EQ(server.clients(), 2u);
     int received = 0;
     {
         publisher frames(server, 64 * 1024, 10ms); // up to 6.4 MB/s: the stuck viewer's buffers are full within a second
