@@ -25,7 +25,7 @@ function(adas_adapter_test name)
   target_compile_definitions(${name} PRIVATE ADAS_TEST_FMU_DIR="${ADAS_FMU_DIR}"
     ADAS_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ADAS_TEST_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
   get_property(tool_fmus GLOBAL PROPERTY ADAS_TOOL_FMUS)
-  add_dependencies(${name} ${tool_fmus} mass_native_fmu clock_fmu gain_fmu fip-package fip-test-tool adas-cosim)
+  add_dependencies(${name} ${tool_fmus} mass_native_fmu clock_fmu gain_fmu fip-package fip-test-tool fip-impostor adas-cosim)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
 endfunction()
 adas_adapter_test(test_adapter test_adapter.cpp)

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -187,4 +188,142 @@ TEST(Loopback, ToolListensOnLoopbackUnlessAnAddressIsNamed)
         EXPECT_EQ(sockets[0].local, "0.0.0.0");
         stop(tool);
     }
+}
+
+// --- Start-up authentication (issue 21, finding 3) ------------------------------------------------------------------
+// A local process that reaches the adapter's listening socket before the real tool must not become the tool: each
+// peer has to answer a challenge with the launch's secret, which only the launched tool has (docs/fip.md).
+
+namespace {
+
+/// The mass model through `fmu`: 2 kg, damping 0.25, a sine force, `steps` steps of 1 ms; the positions.
+std::vector<double> mass_run(std::shared_ptr<const fmi::fmu_package> fmu, fmi::instance_options o, int steps)
+{
+    fmi::fmu_instance m(std::move(fmu), "mass1", o);
+    m.setup_experiment(sim_time{}, std::nullopt);
+    const fmi2ValueReference params[] = {test::vr_of(m, "mass"), test::vr_of(m, "damping")};
+    const fmi2Real values[] = {2.0, 0.25};
+    m.set_real(params, values);
+    m.enter_initialization_mode();
+    m.exit_initialization_mode();
+    const fmi2ValueReference force[] = {test::vr_of(m, "force")}, pos[] = {test::vr_of(m, "position")};
+    std::vector<double> out;
+    sim_time t{};
+    const sim_duration h = std::chrono::milliseconds(1);
+    for (int k = 0; k < steps; ++k) {
+        const fmi2Real f[] = {std::sin(0.01 * k) * 3.0};
+        m.set_real(force, f);
+        m.do_step(t, h);
+        t += h;
+        fmi2Real x[1];
+        m.get_real(pos, x);
+        out.push_back(x[0]);
+    }
+    m.terminate();
+    return out;
+}
+
+struct race_result {
+    std::vector<double> positions;
+    std::string error;      ///< what the run threw, if it failed
+    pid_t impostor = 0;
+    int impostor_exit = -1; ///< fip-impostor: 0 it was instantiated (hijack), 3 refused
+    std::string log;        ///< everything the FMU logged
+};
+
+/// Runs a copy of FMU `name` (mass over TCP or a Unix socket) whose tool starts only once fip-impostor, speaking
+/// `mode`, has connected to the adapter and read its first frame: the impostor always wins the race. It finds the
+/// port as an attacker does, in /proc/net/tcp (the test process's listening socket); a Unix socket's path from the
+/// adapter's log.
+race_result race_impostor(const std::string& name, const std::string& mode)
+{
+    test::temp_dir dir;
+    const fs::path marker = dir.path() / "impostor-connected";
+    const auto fmu = test::fmu_variant(name, dir.path(), [&](nlohmann::json& j) {
+        nlohmann::json cmd = {"/bin/sh", "-c",
+                              "while [ ! -e \"$FIP_TEST_MARKER\" ]; do sleep 0.01; done; exec \"$0\" \"$@\""};
+        for (const auto& a : j["launch"]["command"]) cmd.push_back(a);
+        j["launch"]["command"] = cmd;
+        j["launch"]["env"]["FIP_TEST_MARKER"] = marker.string();
+    });
+    test::scoped_env timeout("FIP_CONNECT_TIMEOUT", "5");
+    race_result r;
+    test::log_capture log;
+    std::thread run([&] {
+        fmi::instance_options o;
+        o.logging_on = true;
+        o.sink = log.sink();
+        try {
+            r.positions = mass_run(fmi::fmu_package::open(fmu), o, 200);
+        } catch (const std::exception& e) {
+            r.error = e.what();
+        }
+    });
+    std::string where;
+    EXPECT_TRUE(test::eventually([&] {
+        if (name.find("tcp") != std::string::npos) {
+            for (const auto& s : tcp_sockets_of(::getpid()))
+                if (s.listening) where = "tcp:127.0.0.1:" + std::to_string(s.port);
+        } else {
+            const std::string started = log.find("started tool pid");
+            if (const auto at = started.find("unix:"); at != std::string::npos)
+                where = started.substr(at, started.find_first_of(" \n", at) - at);
+        }
+        return !where.empty();
+    }, 5s)) << "the adapter's endpoint was not found";
+    if (!where.empty()) {
+        r.impostor = ::fork();
+        if (r.impostor == 0) {
+            const std::string exe = std::string(ADAS_TEST_BIN_DIR) + "/fip-impostor";
+            ::execl(exe.c_str(), exe.c_str(), where.c_str(), marker.c_str(), mode.c_str(), static_cast<char*>(nullptr));
+            ::_exit(127);
+        }
+    }
+    run.join();
+    if (r.impostor > 0) {
+        // It exits when the adapter closes its connection; a hijacking one after cfree.
+        if (!test::eventually([&] { return !test::alive(r.impostor); }, 10s)) ::kill(r.impostor, SIGKILL);
+        int st = 0;
+        ::waitpid(r.impostor, &st, 0);
+        r.impostor_exit = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+    }
+    r.log = log.all();
+    return r;
+}
+
+std::vector<double> native_positions()
+{
+    return mass_run(test::open_fmu("mass_native"), {}, 200);
+}
+
+void expect_refused_and_correct(const race_result& r)
+{
+    EXPECT_EQ(r.error, "") << r.log;
+    EXPECT_EQ(r.positions, native_positions()) << "the results come from the real tool" << "\n" << r.log;
+    EXPECT_EQ(r.impostor_exit, 3) << "fip-impostor: 0 = the adapter took it for the tool, 3 = refused\n" << r.log;
+    EXPECT_NE(r.log.find("refused"), std::string::npos) << r.log;
+    EXPECT_NE(r.log.find("pid " + std::to_string(r.impostor)), std::string::npos)
+        << "the intruder is named by its pid\n" << r.log;
+}
+
+} // namespace
+
+TEST(Impostor, SpeakingFipOverTcpWithoutTheSecretIsRefusedAndTheToolsResultsAreUsed)
+{
+    expect_refused_and_correct(race_impostor("mass_tcp", "fip"));
+}
+
+TEST(Impostor, SpeakingGarbageOverTcpDoesNotFailTheRun)
+{
+    expect_refused_and_correct(race_impostor("mass_tcp", "garbage"));
+}
+
+TEST(Impostor, SilentOnTcpDoesNotKeepTheToolOut)
+{
+    expect_refused_and_correct(race_impostor("mass_tcp", "silent"));
+}
+
+TEST(Impostor, SpeakingFipOnTheUnixSocketWithoutTheSecretIsRefused)
+{
+    expect_refused_and_correct(race_impostor("mass", "fip"));
 }

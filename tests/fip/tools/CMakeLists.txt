@@ -1,6 +1,9 @@
 # Test tools and tool FMUs for the adapter's suites (tests/fip/test_adapter*.cpp, test_e2e*.cpp).
 add_executable(fip-test-tool fip_test_tool.cpp)
 target_link_libraries(fip-test-tool PRIVATE adas_fip)
+# Races the real tool to the adapter's port at start-up (test_adapter_security: Impostor.*).
+add_executable(fip-impostor fip_impostor.cpp)
+target_link_libraries(fip-impostor PRIVATE adas_fip)
 
 set(echo ${CMAKE_CURRENT_SOURCE_DIR}/echo.json)
 adas_add_tool_fmu(echo VARIABLES ${echo} TOOL fip-test-tool)
