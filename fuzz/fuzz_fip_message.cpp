@@ -69,6 +69,20 @@ void read_command(std::string_view payload)
             adas::fuzz::invariant_failed("cstep written again reads differently");
         break;
     }
+    case verb::auth: {
+        const nonce n = read_auth(c);
+        std::string again;
+        append_auth(again, n);
+        if (again != payload) adas::fuzz::invariant_failed("cauth written again differs");
+        break;
+    }
+    case verb::prove: {
+        const proof p = read_prove(c);
+        std::string again;
+        append_prove(again, p);
+        if (again != payload) adas::fuzz::invariant_failed("cprove written again differs");
+        break;
+    }
     case verb::sset:
     case verb::sfree: (void)c.read_unsigned("a state id"); c.expect_end(); break;
     default: c.expect_end(); break;
@@ -83,6 +97,11 @@ void read_reply(std::string_view payload)
     case reply_kind::ack:
         if (payload.starts_with("ahello")) {
             (void)read_hello_ack(payload);
+        } else if (payload.starts_with("aauth")) {
+            const auth_ack a = read_auth_ack(payload);
+            std::string again;
+            append_auth_ack(again, a);
+            if (again != payload) adas::fuzz::invariant_failed("aauth written again differs");
         } else {
             cursor c = expect_ack(payload, verb::step);
             value_lists outputs;

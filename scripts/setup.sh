@@ -12,6 +12,8 @@ packages=(
   build-essential cmake ninja-build pkg-config git zip unzip
   libzip-dev libpugixml-dev nlohmann-json3-dev libcli11-dev
   libcivetweb-dev  # the live view's HTTP + WebSocket server (adas-cosim run --live)
+  # FIP start-up authentication: HMAC-SHA256 and random nonces from OpenSSL's libcrypto (fip/src/auth.cpp)
+  libssl-dev
   libgtest-dev libgmock-dev
   python3 python3-matplotlib
   # traffic (SUMO with libsumo/libtraci), vehicle (ODE, Eigen)

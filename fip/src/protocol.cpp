@@ -5,8 +5,8 @@
 namespace adas::fip {
 namespace {
 
-constexpr std::array<std::pair<verb, std::string_view>, 16> verbs{{
-    {verb::hello, "hello"}, {verb::inst, "inst"},   {verb::debug, "debug"}, {verb::setup, "setup"},
+constexpr std::array<std::pair<verb, std::string_view>, 18> verbs{{
+    {verb::hello, "hello"}, {verb::auth, "auth"},   {verb::prove, "prove"}, {verb::inst, "inst"},   {verb::debug, "debug"}, {verb::setup, "setup"},
     {verb::enter, "enter"}, {verb::exit, "exit"},   {verb::set, "set"},     {verb::get, "get"},
     {verb::step, "step"},   {verb::cancel, "cancel"}, {verb::term, "term"}, {verb::reset, "reset"},
     {verb::sget, "sget"},   {verb::sset, "sset"},   {verb::sfree, "sfree"}, {verb::free, "free"},
@@ -19,6 +19,24 @@ fip::status read_status_digit(cursor& c, int lowest)
         c.fail(lowest == 0 ? "a status digit 0..4" : "a status digit 2..4 (Discard, Error, Fatal)");
     c.accept(d);
     return static_cast<fip::status>(d - '0');
+}
+
+/// Exactly 2·N lowercase hex digits (a nonce or a proof).
+template <std::size_t N>
+std::array<std::uint8_t, N> read_hex_bytes(cursor& c, std::string_view what)
+{
+    std::array<std::uint8_t, N> out{};
+    const auto digit = [](char d) { return d >= '0' && d <= '9' ? d - '0' : d >= 'a' && d <= 'f' ? d - 'a' + 10 : -1; };
+    for (std::size_t k = 0; k < N; ++k) {
+        const int hi = c.at_end() ? -1 : digit(c.peek());
+        if (hi < 0) c.fail(what);
+        c.accept(c.peek());
+        const int lo = c.at_end() ? -1 : digit(c.peek());
+        if (lo < 0) c.fail(what);
+        c.accept(c.peek());
+        out[k] = static_cast<std::uint8_t>(hi << 4 | lo);
+    }
+    return out;
 }
 
 } // namespace
@@ -170,6 +188,32 @@ void append_simple_command(std::string& out, verb v)
     out += verb_name(v);
 }
 
+void append_auth(std::string& out, const nonce& adapter_nonce)
+{
+    append_simple_command(out, verb::auth);
+    out += to_hex(adapter_nonce);
+}
+
+void append_prove(std::string& out, const proof& adapter_proof)
+{
+    append_simple_command(out, verb::prove);
+    out += to_hex(adapter_proof);
+}
+
+nonce read_auth(cursor& c)
+{
+    const nonce n = read_hex_bytes<nonce_size>(c, "a nonce (64 lowercase hex digits)");
+    c.expect_end();
+    return n;
+}
+
+proof read_prove(cursor& c)
+{
+    const proof p = read_hex_bytes<proof_size>(c, "a proof (64 lowercase hex digits)");
+    c.expect_end();
+    return p;
+}
+
 int read_hello(cursor& c)
 {
     const auto v = c.read_unsigned("a protocol version");
@@ -297,6 +341,25 @@ hello_ack read_hello_ack(std::string_view payload)
     a.version = static_cast<int>(c.read_unsigned("a protocol version"));
     c.expect(',');
     a.tool_name = c.read_text();
+    c.expect_end();
+    return a;
+}
+
+void append_auth_ack(std::string& out, const auth_ack& ack)
+{
+    append_ack(out, verb::auth);
+    out += to_hex(ack.tool_nonce);
+    out.push_back(',');
+    out += to_hex(ack.tool_proof);
+}
+
+auth_ack read_auth_ack(std::string_view payload)
+{
+    cursor c = expect_ack(payload, verb::auth);
+    auth_ack a;
+    a.tool_nonce = read_hex_bytes<nonce_size>(c, "the tool's nonce (64 lowercase hex digits)");
+    c.expect(',');
+    a.tool_proof = read_hex_bytes<proof_size>(c, "the tool's proof (64 lowercase hex digits)");
     c.expect_end();
     return a;
 }

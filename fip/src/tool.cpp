@@ -328,9 +328,25 @@ namespace detail {
 
 class session {
 public:
-    session(tool& t, connection& c) : tool_(t), conn_(c) {}
+    session(tool& t, connection& c, const std::optional<std::string>& secret) : tool_(t), conn_(c), secret_(secret) {}
 
     void run()
+    {
+        try {
+            loop();
+        } catch (const authentication_error&) {
+            throw;
+        } catch (const adas::error& e) {
+            // A peer that breaks off before proving itself is refused like one that proves wrong; after it, EOF
+            // means the master went away.
+            if (secret_ && !authenticated_)
+                throw authentication_error(std::string("it broke off before authenticating (") + e.what() + ")");
+            throw;
+        }
+    }
+
+private:
+    void loop()
     {
         tool_.declared_variables();
         tool_.logs_->attach(false);
@@ -343,8 +359,12 @@ public:
             answer_.clear();
             context_ = nullptr;
             bool done = false;
+            std::string refused;
             try {
                 done = dispatch(command_);
+            } catch (const authentication_error& e) {
+                fail(status::fatal, e.what());
+                refused = e.what();
             } catch (const discard_error& e) {
                 fail(status::discard, e.what());
             } catch (const fatal_error& e) {
@@ -355,14 +375,14 @@ public:
                 fail(status::error, "unknown exception (not derived from std::exception)");
             }
             out_.clear();
-            tool_.logs_->drain_into(out_);
+            if (!secret_ || authenticated_) tool_.logs_->drain_into(out_); // nothing for a peer not yet proven
             append_frame(out_, answer_);
             conn_.send_encoded(out_);
+            if (!refused.empty()) throw authentication_error(refused);
             if (done) return;
         }
     }
 
-private:
     enum class phase { connected, instantiated, initializing, stepping, terminated };
 
     struct saved {
@@ -530,6 +550,11 @@ private:
         if (!c.accept('c')) c.fail("a command ('c' followed by a verb)");
         const verb v = read_verb(c);
         if (!hello_done_ && v != verb::hello) throw adas::error("expected 'chello' before any other command");
+        if (secret_ && hello_done_ && !authenticated_ && v != verb::auth && v != verb::prove)
+            throw authentication_error(
+                "this tool has a FIP secret and serves only an adapter that proves it knows it, but the adapter sent 'c" +
+                std::string(verb_name(v)) + "' without authenticating ('cauth', 'cprove'): give the FMU the same "
+                "secret (FIP_SECRET_FILE, docs/fip.md \"Authentication\")");
         switch (v) {
         case verb::hello: {
             const int version = read_hello(c);
@@ -539,6 +564,28 @@ private:
             hello_done_ = true;
             append_hello_ack(answer_, tool_.name());
             return false;
+        }
+        case verb::auth: {
+            const nonce theirs = read_auth(c);
+            if (!secret_)
+                throw fatal_error("the adapter asks this tool to authenticate, but the tool has no FIP secret (a tool the "
+                                  "FMU starts gets FIP_SECRET in its environment; one started with --fip-listen needs "
+                                  "--fip-secret-file FILE or FIP_SECRET_FILE, the file the FMU's FIP_SECRET_FILE names)");
+            if (challenged_) throw authentication_error("'cauth' a second time");
+            challenged_ = true;
+            adapter_nonce_ = theirs;
+            tool_nonce_ = random_nonce();
+            append_auth_ack(answer_, {tool_nonce_, tool_proof(*secret_, adapter_nonce_, tool_nonce_)});
+            return false;
+        }
+        case verb::prove: {
+            const proof theirs = read_prove(c);
+            if (!secret_ || !challenged_) throw authentication_error("'cprove' without 'cauth' before it");
+            if (!same_proof(theirs, adapter_proof(*secret_, adapter_nonce_, tool_nonce_)))
+                throw authentication_error("the adapter's proof does not match: it does not know this tool's FIP "
+                                           "secret (a different secret file, or not the FMU this tool serves)");
+            authenticated_ = true;
+            break;
         }
         case verb::inst: {
             require(phase_ == phase::connected, v, "a fresh connection");
@@ -703,6 +750,9 @@ private:
     connection& conn_;
     phase phase_ = phase::connected;
     bool hello_done_ = false;
+    const std::optional<std::string>& secret_;
+    bool challenged_ = false, authenticated_ = false;
+    nonce adapter_nonce_{}, tool_nonce_{};
     std::string command_, answer_, out_;
     // What the stub is doing, for failure messages; built into text only on failure (no allocation per step).
     static constexpr const char* step_context = "step";
@@ -720,9 +770,11 @@ private:
 
 } // namespace detail
 
-void serve_connection(tool& t, connection& conn)
+void serve_connection(tool& t, connection& conn) { serve_connection(t, conn, std::nullopt); }
+
+void serve_connection(tool& t, connection& conn, const std::optional<std::string>& secret)
 {
-    detail::session s(t, conn);
+    detail::session s(t, conn, secret);
     s.run();
 }
 
@@ -777,6 +829,7 @@ serve_options extract_serve_options(int& argc, char** argv)
         else if (arg == "--fip-accept-timeout")
             o.accept_timeout = milliseconds(parse_count(arg, take_value(), "milliseconds"));
         else if (arg == "--fip-spin") o.spin = microseconds(parse_count(arg, take_value(), "microseconds"));
+        else if (arg == "--fip-secret-file") o.secret = read_secret_file(take_value());
         else if (arg == "--fip-describe" && !has_value) o.describe = true;
         else if ((arg == "--help" || arg == "-h") && !has_value) o.help = true;
         else if (arg.starts_with("--fip")) throw adas::error("unknown option " + arg + " (see --help)");
@@ -784,6 +837,17 @@ serve_options extract_serve_options(int& argc, char** argv)
     }
     argc = kept;
     if (argc >= 0) argv[argc] = nullptr;
+    // The launching adapter's per-launch secret: taken out of the environment, so the tool's own children never
+    // see it.
+    if (const char* env = std::getenv("FIP_SECRET"); env && *env && !o.secret) o.secret = env;
+    ::unsetenv("FIP_SECRET");
+    if (const char* file = std::getenv("FIP_SECRET_FILE"); file && *file && !o.secret) {
+        try {
+            o.secret = read_secret_file(file);
+        } catch (const adas::error& e) {
+            throw adas::error(std::string("environment variable FIP_SECRET_FILE: ") + e.what());
+        }
+    }
     if (o.connect_to && o.listen_on) throw adas::error("give either --fip (connect) or --fip-listen (listen), not both");
     if (!o.connect_to && !o.listen_on) {
         if (const char* env = std::getenv("FIP_ENDPOINT"); env && *env) {
@@ -810,6 +874,8 @@ Options:
   --fip-timeout MS          how long to retry connecting with --fip (default 10000)
   --fip-accept-timeout MS   how long to wait for the adapter with --fip-listen (default: forever)
   --fip-spin US             busy-poll this long for the next command before blocking (default 0)
+  --fip-secret-file FILE    the secret shared with the FMU (FIP_SECRET_FILE on its side): serve only an adapter
+                            that proves it knows it (default: $FIP_SECRET from a launching FMU, $FIP_SECRET_FILE)
   --fip-describe            print the tool's variables as a tab-separated table and exit
   -h, --help                print this help and the tool's variables
 
@@ -888,12 +954,34 @@ int serve(tool& t, const serve_options& o)
         if (o.listen_on) {
             listener l(*o.listen_on);
             std::cout << "fip: " << who << " listening on " << l.local_endpoint().to_string() << std::endl;
-            conn = l.accept(o.accept_timeout, copts);
-        } else {
-            conn = connect(*o.connect_to, o.connect_timeout, copts);
+            if (!o.secret)
+                std::cerr << who << ": warning: no FIP secret (--fip-secret-file): any process that reaches "
+                          << l.local_endpoint().to_string() << " can drive this tool\n";
+            // With a secret, a peer that does not authenticate is refused and the tool waits for the next one.
+            const auto until = o.accept_timeout == forever ? std::chrono::steady_clock::time_point::max()
+                                                           : std::chrono::steady_clock::now() + o.accept_timeout;
+            for (;;) {
+                const auto left = until == std::chrono::steady_clock::time_point::max()
+                                      ? forever
+                                      : std::max(milliseconds(0), std::chrono::duration_cast<milliseconds>(
+                                                                      until - std::chrono::steady_clock::now()));
+                conn = l.accept(left, copts);
+                try {
+                    serve_connection(t, conn, o.secret);
+                    return 0;
+                } catch (const authentication_error& e) {
+                    std::cerr << who << ": refused the adapter at " << conn.peer() << ": " << e.what()
+                              << "; waiting for the next one\n";
+                }
+                conn.close();
+            }
         }
-        serve_connection(t, conn);
+        conn = connect(*o.connect_to, o.connect_timeout, copts);
+        serve_connection(t, conn, o.secret);
         return 0;
+    } catch (const authentication_error& e) {
+        std::cerr << who << ": refused the adapter: " << e.what() << "; stopping\n";
+        return 1;
     } catch (const connection_closed& e) {
         std::cerr << who << ": " << e.what() << ": the master has gone away (exited or crashed); stopping\n";
         return 1;

@@ -9,8 +9,10 @@ adas_fip_test(test_fip_frame test_fip_frame.cpp)
 adas_fip_test(test_fip_values test_fip_values.cpp)
 adas_fip_test(test_fip_transport test_fip_transport.cpp)
 adas_fip_test(test_fip_tool test_fip_tool.cpp)
+adas_fip_test(test_fip_auth test_fip_auth.cpp)
 # PROTOCOL.md's worked example is checked frame by frame, so the document cannot drift from the codec.
 target_compile_definitions(test_fip_values PRIVATE ADAS_FIP_PROTOCOL_MD="${CMAKE_CURRENT_SOURCE_DIR}/../../fip/PROTOCOL.md")
+target_compile_definitions(test_fip_auth PRIVATE ADAS_FIP_PROTOCOL_MD="${CMAKE_CURRENT_SOURCE_DIR}/../../fip/PROTOCOL.md")
 
 # --- adapter side (test_adapter*, test_e2e*) below ---
 add_subdirectory(tools)

@@ -95,14 +95,14 @@ const std::string adder_variables =
 /// The adapter side: a connection to the stub running serve_connection on a thread.
 class fake_adapter {
 public:
-    explicit fake_adapter(tool& t)
+    explicit fake_adapter(tool& t, std::optional<std::string> secret = std::nullopt) : secret_(std::move(secret))
     {
         auto [mine, theirs] = connection_pair();
         conn_ = std::move(mine);
         tool_conn_ = std::move(theirs);
         thread_ = std::thread([this, &t] {
             try {
-                serve_connection(t, tool_conn_);
+                serve_connection(t, tool_conn_, secret_);
                 result_ = "returned";
             } catch (const std::exception& e) {
                 result_ = std::string("threw: ") + e.what();
@@ -137,6 +137,7 @@ public:
     std::vector<std::string> logs;
 
 private:
+    std::optional<std::string> secret_;
     connection conn_, tool_conn_;
     std::thread thread_;
     std::string result_;
@@ -144,7 +145,7 @@ private:
 
 void instantiate(fake_adapter& f, const std::string& vars = adder_variables)
 {
-    ASSERT_EQ(f.call("chello1"), "ahello1,adder");
+    ASSERT_EQ(f.call("chello2"), "ahello2,adder");
     ASSERT_EQ(f.call("cinstadder1;{guid};file%3A///tmp/fmu/resources;0;" + vars), "ainst");
 }
 
@@ -225,7 +226,7 @@ TEST(FipTool, VariableResolutionErrors)
     {
         adder_tool t;
         fake_adapter f(t);
-        ASSERT_EQ(f.call("chello1"), "ahello1,adder");
+        ASSERT_EQ(f.call("chello2"), "ahello2,adder");
         const std::string e = f.call("cinstx;g;u;0;r0i:a,r1o:foo");
         EXPECT_TRUE(e.starts_with("e3 tool 'adder': unknown variable 'foo' (the FMU's modelDescription.xml declares it,"
                                   " the tool does not; the tool declares: a b k enabled label y steps"))
@@ -236,7 +237,7 @@ TEST(FipTool, VariableResolutionErrors)
     {
         adder_tool t;
         fake_adapter f(t);
-        ASSERT_EQ(f.call("chello1"), "ahello1,adder");
+        ASSERT_EQ(f.call("chello2"), "ahello2,adder");
         const std::string e = f.call("cinstx;g;u;0;i0i:a,r5i:y");
         EXPECT_TRUE(contains(e, "variable 'a' is Integer in the FMU but Real in the tool")) << e;
         EXPECT_TRUE(contains(e, "variable 'y' is input in the FMU but declared output by the tool")) << e;
@@ -248,7 +249,7 @@ TEST(FipTool, BadCommandsAreAnsweredNotFatal)
     adder_tool t;
     fake_adapter f(t);
     EXPECT_EQ(f.call("center"), "e3 tool 'adder': expected 'chello' before any other command");
-    EXPECT_EQ(f.call("chello2"), "e4 tool 'adder': the adapter speaks FIP version 2, this tool version 1: build the FMU"
+    EXPECT_EQ(f.call("chello1"), "e4 tool 'adder': the adapter speaks FIP version 1, this tool version 2: build the FMU"
                                  " and the tool from the same release");
     instantiate(f);
     EXPECT_EQ(f.call("cstepx"), "e3 tool 'adder': bad FIP payload: expected a Real at byte 5 of \"cstepx\"");
@@ -309,7 +310,7 @@ TEST(FipTool, FmuState)
 
     minimal_tool m;
     fake_adapter g(m);
-    ASSERT_EQ(g.call("chello1"), "ahello1,minimal");
+    ASSERT_EQ(g.call("chello2"), "ahello2,minimal");
     ASSERT_EQ(g.call("cinstm;g;u;0;r0o:x"), "ainst");
     const std::string e = g.call("csget");
     EXPECT_EQ(e, "e3 tool 'minimal': does not support FMU state (fmi2GetFMUstate/SetFMUstate): the tool does not"
@@ -323,7 +324,7 @@ TEST(FipTool, LogFramesComeBeforeTheAnswer)
 {
     adder_tool t;
     fake_adapter f(t);
-    ASSERT_EQ(f.call("chello1"), "ahello1,adder");
+    ASSERT_EQ(f.call("chello2"), "ahello2,adder");
     ASSERT_EQ(f.call("cinstx;g;u;0;" + adder_variables), "ainst");
     ASSERT_EQ(f.call("csetup0,0,0,0,0"), "asetup");
     ASSERT_EQ(f.call("center"), "aenter");
@@ -346,7 +347,7 @@ TEST(FipTool, EofEndsTheLoopWithAnError)
 {
     adder_tool t;
     auto f = std::make_unique<fake_adapter>(t);
-    ASSERT_EQ(f->call("chello1"), "ahello1,adder");
+    ASSERT_EQ(f->call("chello2"), "ahello2,adder");
     f->conn().close();
     const std::string how = f->finish();
     EXPECT_TRUE(how.starts_with("threw: in-process peer closed the FIP connection")) << how;
@@ -365,8 +366,8 @@ TEST(FipServe, ExitStatusOfATool)
         testing::internal::CaptureStderr();
         std::thread tool_thread([&] { status = serve(t, 3, argv); });
         connection c = l.accept(2000ms);
-        c.send_frame("chello1");
-        EXPECT_EQ(c.receive_frame(2000ms), "ahello1,adder");
+        c.send_frame("chello2");
+        EXPECT_EQ(c.receive_frame(2000ms), "ahello2,adder");
         if (clean) {
             c.send_frame("cfree");
             EXPECT_EQ(c.receive_frame(2000ms), "afree");
@@ -395,8 +396,8 @@ TEST(FipServe, ListenMode)
     testing::internal::CaptureStdout();
     std::thread tool_thread([&] { status = serve(t, o); });
     connection c = connect(endpoint::unix_socket(path), 2000ms);
-    c.send_frame("chello1");
-    EXPECT_EQ(c.receive_frame(2000ms), "ahello1,minimal");
+    c.send_frame("chello2");
+    EXPECT_EQ(c.receive_frame(2000ms), "ahello2,minimal");
     c.send_frame("cfree");
     EXPECT_EQ(c.receive_frame(2000ms), "afree");
     tool_thread.join();
@@ -509,4 +510,126 @@ TEST(FipServe, FileUris)
     EXPECT_EQ(path_from_file_uri("file://localhost/tmp/x"), "/tmp/x");
     EXPECT_EQ(path_from_file_uri("file://otherhost/tmp/x"), "");
     EXPECT_EQ(path_from_file_uri("http://x/y"), "");
+}
+
+// --- Start-up authentication (PROTOCOL.md, "Authentication") -------------------------------------------------------
+
+namespace {
+
+const std::string test_secret = "0123456789abcdef0123456789abcdef";
+
+/// Sends `cauth` with a fresh nonce; checks the tool's answer and returns (adapter nonce, tool nonce).
+std::pair<nonce, nonce> challenge_tool(fake_adapter& f, const std::string& secret)
+{
+    const nonce mine = random_nonce();
+    std::string cmd;
+    append_auth(cmd, mine);
+    const std::string answer = f.call(cmd);
+    const auth_ack a = read_auth_ack(answer);
+    EXPECT_TRUE(same_proof(a.tool_proof, tool_proof(secret, mine, a.tool_nonce))) << answer;
+    return {mine, a.tool_nonce};
+}
+
+std::string prove(const proof& p)
+{
+    std::string cmd;
+    append_prove(cmd, p);
+    return cmd;
+}
+
+} // namespace
+
+TEST(FipToolAuth, ProvesItKnowsTheSecretAndAcceptsTheAdaptersProof)
+{
+    adder_tool t;
+    fake_adapter f(t, test_secret);
+    ASSERT_EQ(f.call("chello2"), "ahello2,adder");
+    const auto [mine, theirs] = challenge_tool(f, test_secret);
+    EXPECT_EQ(f.call(prove(adapter_proof(test_secret, mine, theirs))), "aprove");
+    EXPECT_EQ(f.call("cinstadder1;{guid};file%3A///tmp/fmu/resources;0;" + adder_variables), "ainst");
+    EXPECT_EQ(f.call("cfree"), "afree");
+    EXPECT_EQ(f.finish(), "returned");
+}
+
+TEST(FipToolAuth, EachChallengeGetsAFreshNonceAndAnswer)
+{
+    adder_tool t1, t2;
+    fake_adapter f1(t1, test_secret), f2(t2, test_secret);
+    ASSERT_EQ(f1.call("chello2"), "ahello2,adder");
+    ASSERT_EQ(f2.call("chello2"), "ahello2,adder");
+    const nonce same = random_nonce();
+    std::string cmd;
+    append_auth(cmd, same);
+    const auth_ack a1 = read_auth_ack(f1.call(cmd)), a2 = read_auth_ack(f2.call(cmd));
+    // The tool's own nonce makes its proof differ even for a replayed challenge: a recorded answer is worth nothing.
+    EXPECT_NE(a1.tool_nonce, a2.tool_nonce);
+    EXPECT_FALSE(same_proof(a1.tool_proof, a2.tool_proof));
+}
+
+TEST(FipToolAuth, RefusesAWrongProofAndEndsTheConnection)
+{
+    adder_tool t;
+    fake_adapter f(t, test_secret);
+    ASSERT_EQ(f.call("chello2"), "ahello2,adder");
+    const auto [mine, theirs] = challenge_tool(f, test_secret);
+    const std::string e = f.call(prove(adapter_proof("another secret, 32 bytes long...", mine, theirs)));
+    EXPECT_TRUE(e.starts_with("e4 tool 'adder': the adapter's proof does not match")) << e;
+    EXPECT_TRUE(f.finish().starts_with("threw: the adapter's proof does not match"));
+    EXPECT_FALSE(t.terminated);
+}
+
+TEST(FipToolAuth, RefusesItsOwnProofReflectedBack)
+{
+    adder_tool t;
+    fake_adapter f(t, test_secret);
+    ASSERT_EQ(f.call("chello2"), "ahello2,adder");
+    const nonce mine = random_nonce();
+    std::string cmd;
+    append_auth(cmd, mine);
+    const auth_ack a = read_auth_ack(f.call(cmd));
+    EXPECT_TRUE(f.call(prove(a.tool_proof)).starts_with("e4 tool 'adder': the adapter's proof does not match"));
+}
+
+TEST(FipToolAuth, RefusesAnAdapterThatDoesNotAuthenticate)
+{
+    adder_tool t;
+    fake_adapter f(t, test_secret);
+    ASSERT_EQ(f.call("chello2"), "ahello2,adder");
+    const std::string e = f.call("cinstadder1;{guid};file%3A///tmp/fmu/resources;0;" + adder_variables);
+    EXPECT_TRUE(e.starts_with("e4 tool 'adder': this tool has a FIP secret and serves only an adapter that proves it "
+                              "knows it, but the adapter sent 'cinst' without authenticating"))
+        << e;
+    EXPECT_TRUE(f.finish().starts_with("threw: this tool has a FIP secret"));
+    EXPECT_EQ(t.instance.instance_name, "") << "nothing reached the tool";
+}
+
+TEST(FipToolAuth, RefusesAProofBeforeTheChallenge)
+{
+    adder_tool t;
+    fake_adapter f(t, test_secret);
+    ASSERT_EQ(f.call("chello2"), "ahello2,adder");
+    EXPECT_EQ(f.call(prove(proof{})), "e4 tool 'adder': 'cprove' without 'cauth' before it");
+    EXPECT_TRUE(f.finish().starts_with("threw:"));
+}
+
+TEST(FipToolAuth, AToolWithoutASecretSaysSoWhenChallenged)
+{
+    adder_tool t;
+    fake_adapter f(t);
+    ASSERT_EQ(f.call("chello2"), "ahello2,adder");
+    std::string cmd;
+    append_auth(cmd, random_nonce());
+    EXPECT_TRUE(f.call(cmd).starts_with("e4 tool 'adder': the adapter asks this tool to authenticate, but the tool has "
+                                        "no FIP secret"));
+}
+
+TEST(FipToolAuth, ThePerLaunchSecretIsTakenOutOfTheEnvironment)
+{
+    ::setenv("FIP_SECRET", test_secret.c_str(), 1);
+    char prog[] = "tool";
+    char* argv[] = {prog, nullptr};
+    int argc = 1;
+    const serve_options o = extract_serve_options(argc, argv);
+    EXPECT_EQ(o.secret, test_secret);
+    EXPECT_EQ(std::getenv("FIP_SECRET"), nullptr) << "the tool's own children must not inherit it";
 }

@@ -345,7 +345,7 @@ TEST(FipProtocol, Replies)
 {
     std::string text;
     append_hello_ack(text, "mass tool");
-    EXPECT_EQ(text, "ahello1,mass%20tool");
+    EXPECT_EQ(text, "ahello2,mass%20tool");
     EXPECT_EQ(read_hello_ack(text).tool_name, "mass tool");
     EXPECT_EQ(classify_reply(text), reply_kind::ack);
 

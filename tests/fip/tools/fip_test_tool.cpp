@@ -143,7 +143,7 @@ int main(int argc, char** argv)
     try {
         adas::fip::connection conn = adas::fip::connect(*options.connect_to, options.connect_timeout);
         tool.conn = &conn;
-        adas::fip::serve_connection(tool, conn);
+        adas::fip::serve_connection(tool, conn, options.secret);
         return 0;
     } catch (const std::exception& e) {
         std::fprintf(stderr, "fip-test-tool: %s\n", e.what());

@@ -8,12 +8,14 @@
 #include <string_view>
 #include <vector>
 
+#include "adas/fip/auth.h"
 #include "adas/fip/values.h"
 
 namespace adas::fip {
 
-/// The protocol version spoken by this library, sent in `chello`/`ahello`.
-inline constexpr int protocol_version = 1;
+/// The protocol version spoken by this library, sent in `chello`/`ahello`. Version 2 added start-up
+/// authentication (`cauth`, `cprove`); a version-1 peer answers `chello2` with its own clear version error.
+inline constexpr int protocol_version = 2;
 
 /// Outcome of an FMI call; the values are those of fmi2Status (so static_cast<fmi2Status>(s) is exact).
 enum class status : int { ok = 0, warning = 1, discard = 2, error = 3, fatal = 4 };
@@ -34,9 +36,11 @@ std::string_view to_string(causality c) noexcept;
 std::optional<causality> causality_from_letter(char letter) noexcept;
 
 /// The commands. The wire name is `c` + verb_name(), the acknowledgement `a` + verb_name().
-enum class verb { hello, inst, debug, setup, enter, exit, set, get, step, cancel, term, reset, sget, sset, sfree, free };
-/// "hello", "inst", "debug", "setup", "enter", "exit", "set", "get", "step", "cancel", "term", "reset", "sget",
-/// "sset", "sfree", "free".
+enum class verb {
+    hello, auth, prove, inst, debug, setup, enter, exit, set, get, step, cancel, term, reset, sget, sset, sfree, free
+};
+/// "hello", "auth", "prove", "inst", "debug", "setup", "enter", "exit", "set", "get", "step", "cancel", "term",
+/// "reset", "sget", "sset", "sfree", "free".
 std::string_view verb_name(verb v) noexcept;
 /// Reads a verb name (longest match, so `setup` is not `set`); throws grammar_error "expected a command verb".
 verb read_verb(cursor& c);
@@ -88,6 +92,10 @@ struct step_command {
 
 /// `chello<version>`.
 void append_hello(std::string& out, int version = protocol_version);
+/// `cauth<adapter nonce: 64 hex>`: the challenge (PROTOCOL.md, "Authentication").
+void append_auth(std::string& out, const nonce& adapter_nonce);
+/// `cprove<adapter proof: 64 hex>`: the adapter proves it knows the secret too.
+void append_prove(std::string& out, const proof& adapter_proof);
 void append_command(std::string& out, const inst_command& cmd);
 void append_command(std::string& out, const debug_command& cmd);
 void append_command(std::string& out, const setup_command& cmd);
@@ -104,6 +112,8 @@ void append_simple_command(std::string& out, verb v);
 /// Readers of command arguments: `c` is positioned right after `c<verb>`; each reads to the end of the payload
 /// (expect_end() included).
 int read_hello(cursor& c);
+nonce read_auth(cursor& c);
+proof read_prove(cursor& c);
 inst_command read_inst(cursor& c);
 debug_command read_debug(cursor& c);
 setup_command read_setup(cursor& c);
@@ -130,6 +140,14 @@ struct hello_ack {
 };
 void append_hello_ack(std::string& out, std::string_view tool_name, int version = protocol_version);
 hello_ack read_hello_ack(std::string_view payload);
+
+/// `aauth<tool nonce: 64 hex>,<tool proof: 64 hex>`: the answer to the challenge.
+struct auth_ack {
+    nonce tool_nonce{};
+    proof tool_proof{};
+};
+void append_auth_ack(std::string& out, const auth_ack& ack);
+auth_ack read_auth_ack(std::string_view payload);
 
 /// `e<status digit 2..4> <message>`: the command failed; message is raw bytes to the end of the payload.
 struct failure_reply {

@@ -223,13 +223,18 @@ struct serve_options {
     milliseconds connect_timeout{10'000}; ///< --fip-timeout MS: how long to retry connecting (--fip)
     milliseconds accept_timeout = forever; ///< --fip-accept-timeout MS: how long to wait for the adapter (--fip-listen)
     microseconds spin{0};               ///< --fip-spin US: spin before blocking for the next command (default 0)
+    /// The secret the adapter must prove it knows, and this tool proves it knows (PROTOCOL.md, "Authentication"):
+    /// --fip-secret-file FILE, else $FIP_SECRET (how a launching adapter hands over its per-launch secret), else
+    /// $FIP_SECRET_FILE. None: the tool serves an adapter that does not authenticate (--fip-listen without a secret).
+    std::optional<std::string> secret;
     bool help = false;                  ///< --help, -h: print usage and the declared variables
     bool describe = false;              ///< --fip-describe: print the declared variables as a table and exit
     std::string program = "tool";       ///< argv[0], for --help and messages
 };
 
 /// Removes the options above from argv (argc is updated, argv[0] kept, the rest keeps its order) so a tool can
-/// parse its own options afterwards. FIP_ENDPOINT is read when --fip/--fip-listen are absent.
+/// parse its own options afterwards. FIP_ENDPOINT is read when --fip/--fip-listen are absent. FIP_SECRET is read
+/// and removed from the environment, so processes the tool starts (sumo, ...) do not inherit it.
 /// Throws adas::error on a missing or bad value ("--fip-spin: expected microseconds, got 'x'").
 serve_options extract_serve_options(int& argc, char** argv);
 
@@ -257,6 +262,16 @@ int serve(tool& t, const serve_options& options);
 /// with `e<status> <message>` and the loop goes on. Throws connection_closed on EOF, frame_error on a bad frame.
 /// Waits for commands without a time-out (the adapter's EOF ends the wait).
 void serve_connection(tool& t, connection& conn);
+/// The same for a tool with a secret: after `chello` it accepts only `cauth` and then `cprove` (and refuses a
+/// peer that does not prove it knows the secret); without one (nullopt) it is the call above.
+/// Throws authentication_error after answering the `e4` that refuses the peer.
+void serve_connection(tool& t, connection& conn, const std::optional<std::string>& secret);
+
+/// The peer did not authenticate (wrong proof, no challenge, a command before `cprove`): it was refused with `e4`.
+class authentication_error : public adas::error {
+public:
+    using adas::error::error;
+};
 
 /// The path of a `file:` URI (`file:///a/b%20c` and `file:/a/b` → `/a/b c`); empty for other schemes.
 std::filesystem::path path_from_file_uri(std::string_view uri);
