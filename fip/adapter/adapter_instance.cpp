@@ -15,6 +15,7 @@
 
 #include "adas/core/error.h"
 #include "step_collector.h"
+#include "tool_gate.h"
 
 extern char** environ;
 
@@ -209,6 +210,11 @@ void instance::launch_tool()
     env["FIP_ENDPOINT"] = endpoint_text_;
     env["FIP_INSTANCE"] = name_;
     for (const auto& [k, v] : launch.env) env[k] = expand(v, substitutions);
+    // The per-launch secret goes in the environment, which only the tool's own user can read (/proc/<pid>/environ
+    // is 0400), never in the command line every process can see. The stub removes it from its environment.
+    secret_ = random_secret();
+    env["FIP_SECRET"] = *secret_;
+    env.erase("FIP_SECRET_FILE"); // the importer's connect-mode secret is not this tool's
     for (const auto& [k, v] : env) o.env.push_back(k + "=" + v);
 
     if (!launch.working_dir.empty()) {
@@ -233,23 +239,51 @@ void instance::launch_tool()
     for (const auto& a : o.argv) command_line += (command_line.empty() ? "" : " ") + a;
     log(fmi2OK, "logFip", "started tool pid " + std::to_string(process_->pid()) + ": " + command_line);
 
-    // Wait for the tool to connect, watching it: a tool that dies at start-up (bad command line, missing library)
-    // is reported at once with its exit status and output, not after the time-out.
+    // Wait for the tool to connect and prove it knows the secret, watching it: a tool that dies at start-up (bad
+    // command line, missing library) is reported at once with its exit status and output, not after the time-out.
+    // Anyone else who connects meanwhile is refused and logged, and the wait goes on.
     connection_options co;
     co.spin = tune.spin;
     const auto deadline = clock::now() + tune.startup;
+    std::size_t refused = 0;
+    std::string last_refusal;
+    tool_gate gate(lst, &*secret_, co, process_->pid(), [&](challenge& c) {
+        ++refused;
+        const std::string who = c.peer().describe();
+        if (c.answered_failure() && c.peer().belongs_to(process_->pid()))
+            throw error(tool_label() + " cannot authenticate to the adapter on " + endpoint_text_ + ": " + c.why() +
+                        tool_output());
+        last_refusal = who + ": " + c.why();
+        log(fmi2Warning, "logStatusWarning",
+            "fmi2Instantiate: refused a connection to " + endpoint_text_ + " from " + who + ": " + c.why() +
+                ". It is not the tool this FMU started (an intruder?); still waiting for " + tool_label());
+    });
+    const auto refusals = [&] {
+        if (refused == 0) return std::string();
+        return " (meanwhile " + std::to_string(refused) + " connection(s) were refused, the last from " +
+               last_refusal + ")";
+    };
     for (;;) {
-        if (auto c = lst.try_accept(std::min(milliseconds(20), remaining(deadline)), co)) {
-            conn_ = std::move(*c);
+        if (auto admitted = gate.wait(std::min(milliseconds(20), remaining(deadline)))) {
+            conn_ = std::move(admitted->conn());
+            tool_name_ = admitted->hello().tool_name;
+            prove_ = admitted->prove_payload();
+            for (const auto& l : admitted->early_logs()) {
+                const log_reply r = read_log(l);
+                log(static_cast<fmi2Status>(r.status), r.category.c_str(), r.message);
+            }
+            ++round_trips_; // chello and cauth
+            gate.refuse_waiting("it had not answered the challenge when the tool did");
             break;
         }
         if (const auto& st = process_->poll())
-            throw error(tool_label() + " " + st->text() + " before connecting to the adapter" + tool_output());
+            throw error(tool_label() + " " + st->text() + " before connecting to the adapter" + refusals() +
+                        tool_output());
         if (clock::now() >= deadline)
             throw error(tool_label() + " did not connect to " + endpoint_text_ + " within " +
                         seconds_text(tune.startup) +
                         " s (the limit is FIP_CONNECT_TIMEOUT or timeouts.connect_s in fip.json; a tool built on "
-                        "adas::fip::serve connects to --fip ENDPOINT or $FIP_ENDPOINT)" + tool_output());
+                        "adas::fip::serve connects to --fip ENDPOINT or $FIP_ENDPOINT)" + refusals() + tool_output());
     }
 }
 
@@ -260,39 +294,55 @@ void instance::connect_tool()
     tool_name_ = endpoint_text_;
     connection_options co;
     co.spin = config_.tune.spin;
+    const auto deadline = clock::now() + config_.tune.startup;
+    connection c;
     try {
-        conn_ = fip::connect(where, config_.tune.startup, co);
+        c = fip::connect(where, config_.tune.startup, co);
     } catch (const error& e) {
         throw error(std::string(e.what()) + " (" + config_.file.string() +
                     " says the tool is already running there: start it with --fip-listen " + endpoint_text_ + ")");
     }
-    log(fmi2OK, "logFip", "connected to the tool at " + endpoint_text_);
+    // A tool started by hand shares a secret with the FMU only if the user gave both the same file.
+    if (config_.tune.secret_file) {
+        try {
+            secret_ = read_secret_file(*config_.tune.secret_file);
+        } catch (const error& e) {
+            throw error(std::string("FIP_SECRET_FILE: ") + e.what());
+        }
+    }
+    peer_info who = identify_peer(c);
+    challenge ch(std::move(c), std::move(who), secret_ ? &*secret_ : nullptr);
+    if (ch.wait(remaining(deadline)) != challenge::state::admitted)
+        throw error("refused the peer at " + endpoint_text_ + ": " + ch.why() +
+                    (secret_ ? " (it is not the tool, or it was given another secret: FIP_SECRET_FILE here, "
+                               "--fip-secret-file there)"
+                             : ""));
+    conn_ = std::move(ch.conn());
+    tool_name_ = ch.hello().tool_name;
+    prove_ = ch.prove_payload();
+    ++round_trips_;
+    log(fmi2OK, "logFip",
+        "connected to the tool at " + endpoint_text_ +
+            (secret_ ? ", authenticated with FIP_SECRET_FILE"
+                     : " without authentication (no FIP_SECRET_FILE: any process there could pose as the tool)"));
 }
 
 void instance::handshake(const std::string& guid, const std::string& resource_location)
 {
-    payload_.clear();
-    append_hello(payload_);
-    queue_frame(payload_);
-    const fmi2Status hello = exchange("fmi2Instantiate (hello)", {verb::hello}, config_.tune.startup, [&](cursor&) {
-        const hello_ack ack = read_hello_ack(rx_);
-        if (ack.version != protocol_version)
-            throw error(tool_label() + " speaks FIP version " + std::to_string(ack.version) + ", this adapter " +
-                        std::to_string(protocol_version) + " (rebuild the tool against this adas_fip)");
-        tool_name_ = ack.tool_name;
-    });
-    if (hello >= fmi2Error) throw already_logged{};
-
+    // `chello` (and the challenge) went out when the tool connected; the adapter's proof travels with `cinst`.
     inst_command cmd;
     cmd.instance_name = name_;
     cmd.guid = guid;
     cmd.resource_uri = resource_location;
     cmd.logging_on = logging_on_.load(std::memory_order_relaxed);
     for (const auto& v : vars_) cmd.variables.push_back({v.config.type, v.config.vr, v.config.causality, v.config.name});
+    if (!prove_.empty()) queue_frame(prove_);
     payload_.clear();
     append_command(payload_, cmd);
     queue_frame(payload_);
-    if (exchange("fmi2Instantiate", {verb::inst}, config_.tune.startup) >= fmi2Error) throw already_logged{};
+    const fmi2Status st = prove_.empty() ? exchange("fmi2Instantiate", {verb::inst}, config_.tune.startup)
+                                         : exchange("fmi2Instantiate", {verb::prove, verb::inst}, config_.tune.startup);
+    if (st >= fmi2Error) throw already_logged{};
     log(fmi2OK, "logFip", "coupled to " + tool_label() + " on " + endpoint_text_);
 }
 

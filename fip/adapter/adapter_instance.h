@@ -160,6 +160,8 @@ private:
     std::filesystem::path temp_dir_;
     std::unique_ptr<tool_process> process_;
     std::string endpoint_text_;
+    std::optional<std::string> secret_; ///< launch: this launch's secret; connect: FIP_SECRET_FILE's, if given
+    std::string prove_;                 ///< the `cprove` payload for the admitted tool (empty: no authentication)
     connection conn_;
 
     std::vector<variable> vars_;

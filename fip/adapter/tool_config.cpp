@@ -302,6 +302,7 @@ tool_config load_tool_config(const fs::path& resources)
             throw error("FIP_TOOL_STDERR='" + mode + "' is unknown (use inherit, or file, the default)");
     }
     if (const char* tr = std::getenv("FIP_TRANSPORT"); tr && *tr && cfg.launch) cfg.launch->transport = tr;
+    if (const char* f = std::getenv("FIP_SECRET_FILE"); f && *f) t.secret_file = f;
     if (cfg.launch && cfg.launch->transport != "unix" && cfg.launch->transport != "tcp")
         throw error(src + ": launch.transport '" + cfg.launch->transport + "' is unknown (use unix or tcp)");
     return cfg;

@@ -52,6 +52,8 @@ struct tuning {
     async_mode async = async_mode::collector;  ///< FIP_ASYNC = collector | reader | poll | off
     bool inherit_stderr = false;               ///< FIP_TOOL_STDERR=inherit: the tool writes to our stdout/stderr
     std::vector<int> tool_cpus;                ///< FIP_TOOL_CPU=N or N,M,…: pin tools to these CPUs, round-robin
+    /// FIP_SECRET_FILE: the secret shared with a tool started by hand (connect mode); launched tools get their own
+    std::optional<std::filesystem::path> secret_file;
 };
 
 /// The whole of fip.json.

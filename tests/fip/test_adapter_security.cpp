@@ -4,6 +4,7 @@
 // read from /proc (/proc/<pid>/fd and /proc/net/tcp, tcp6), not from what the code says about itself.
 #include <arpa/inet.h>
 #include <signal.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -22,6 +23,10 @@
 
 #include "adapter_support.h"
 #include "adas/core/error.h"
+#include "adas/fip/auth.h"
+#include "adas/fip/protocol.h"
+#include "adas/fip/transport.h"
+#include "tool_gate.h"
 #include "support/test_system.h"
 
 using namespace adas;
@@ -326,4 +331,269 @@ TEST(Impostor, SilentOnTcpDoesNotKeepTheToolOut)
 TEST(Impostor, SpeakingFipOnTheUnixSocketWithoutTheSecretIsRefused)
 {
     expect_refused_and_correct(race_impostor("mass", "fip"));
+}
+
+TEST(Impostor, AToolOfFipVersion1IsReportedAtOnceNotTakenForAnIntruder)
+{
+    // The refused peer is the launched process itself: no reason to wait for the start-up time-out.
+    test::temp_dir dir;
+    const auto fmu = test::fmu_variant("mass", dir.path(), [&](nlohmann::json& j) {
+        j["launch"]["command"] = {std::string(ADAS_TEST_BIN_DIR) + "/fip-impostor", "${FIP_ENDPOINT}",
+                                  (dir.path() / "marker").string(), "v1"};
+    });
+    test::scoped_env timeout("FIP_CONNECT_TIMEOUT", "60");
+    try {
+        fmi::fmu_instance m(fmi::fmu_package::open(fmu), "old");
+        ADD_FAILURE() << "a version-1 tool was coupled";
+    } catch (const error& e) {
+        const std::string m = e.what();
+        EXPECT_NE(m.find("cannot authenticate to the adapter"), std::string::npos) << m;
+        EXPECT_NE(m.find("the adapter speaks FIP version 2, this tool version 1"), std::string::npos) << m;
+        EXPECT_EQ(m.find("did not connect"), std::string::npos) << "not the time-out: " << m;
+    }
+}
+
+// --- The adapter's side of the challenge, alone -------------------------------------------------------------------
+
+namespace {
+
+const std::string launch_secret = "0f1e2d3c4b5a69788796a5b4c3d2e1f00f1e2d3c4b5a69788796a5b4c3d2e1f0";
+
+/// The adapter end under test and the peer's end, after the peer has read `chello2` and the adapter's nonce.
+struct challenged_peer {
+    fip::connection peer;
+    std::unique_ptr<fip::adapter::challenge> ch;
+    fip::nonce adapter_nonce{};
+
+    explicit challenged_peer(const std::string* secret = &launch_secret)
+    {
+        auto [adapter_end, peer_end] = fip::connection_pair();
+        peer = std::move(peer_end);
+        ch = std::make_unique<fip::adapter::challenge>(std::move(adapter_end), fip::adapter::peer_info{}, secret);
+        EXPECT_EQ(peer.receive_frame(1000ms), "chello2");
+        if (!secret) return;
+        const std::string auth = peer.receive_frame(1000ms);
+        fip::cursor c(auth);
+        c.expect("cauth");
+        adapter_nonce = fip::read_auth(c);
+    }
+    /// Sends `aauth` with a fresh tool nonce and the proof made with `secret`; returns the tool nonce.
+    fip::nonce answer(const std::string& secret)
+    {
+        const fip::nonce mine = fip::random_nonce();
+        std::string a;
+        fip::append_auth_ack(a, {mine, fip::tool_proof(secret, adapter_nonce, mine)});
+        peer.send_frame(a);
+        return mine;
+    }
+};
+
+} // namespace
+
+TEST(Challenge, AdmitsThePeerThatProvesTheSecretAndProvesItselfInTurn)
+{
+    challenged_peer p;
+    EXPECT_EQ(p.ch->poll(), fip::adapter::challenge::state::waiting);
+    p.peer.send_frame("l1 logFip: a record before the answer");
+    p.peer.send_frame("ahello2,mass");
+    const fip::nonce tool_nonce = p.answer(launch_secret);
+    ASSERT_EQ(p.ch->wait(2000ms), fip::adapter::challenge::state::admitted) << p.ch->why();
+    EXPECT_EQ(p.ch->hello().tool_name, "mass");
+    EXPECT_EQ(p.ch->early_logs(), std::vector<std::string>{"l1 logFip: a record before the answer"});
+    const std::string prove = p.ch->prove_payload();
+    fip::cursor c(prove);
+    c.expect("cprove");
+    EXPECT_TRUE(fip::same_proof(fip::read_prove(c), fip::adapter_proof(launch_secret, p.adapter_nonce, tool_nonce)));
+}
+
+TEST(Challenge, RefusesAWrongAnswerAndClosesTheConnection)
+{
+    challenged_peer p;
+    p.peer.send_frame("ahello2,mass");
+    p.answer("a guessed secret, not the launch's one");
+    EXPECT_EQ(p.ch->wait(2000ms), fip::adapter::challenge::state::refused);
+    EXPECT_NE(p.ch->why().find("its answer to the challenge is wrong"), std::string::npos) << p.ch->why();
+    EXPECT_FALSE(p.ch->answered_failure()) << "an intruder, not a tool that cannot authenticate";
+    EXPECT_THROW(p.peer.receive_frame(1000ms), fip::connection_closed) << "nothing more for a refused peer";
+}
+
+TEST(Challenge, RefusesAReplayedAnswer)
+{
+    // An answer recorded from another connection proves nothing: this one's nonce is new.
+    challenged_peer first, second;
+    first.peer.send_frame("ahello2,mass");
+    const fip::nonce nt = first.answer(launch_secret);
+    ASSERT_EQ(first.ch->wait(2000ms), fip::adapter::challenge::state::admitted);
+    std::string replay;
+    fip::append_auth_ack(replay, {nt, fip::tool_proof(launch_secret, first.adapter_nonce, nt)});
+    second.peer.send_frame("ahello2,mass");
+    second.peer.send_frame(replay);
+    EXPECT_EQ(second.ch->wait(2000ms), fip::adapter::challenge::state::refused);
+}
+
+TEST(Challenge, RefusesGarbageAnOldVersionAndAFailure)
+{
+    {
+        challenged_peer p;
+        p.peer.send_raw("GET / HTTP/1.1\r\n\r\n");
+        EXPECT_EQ(p.ch->wait(2000ms), fip::adapter::challenge::state::refused);
+        EXPECT_NE(p.ch->why().find("it does not speak FIP"), std::string::npos) << p.ch->why();
+    }
+    {
+        challenged_peer p;
+        p.peer.send_frame("ahello1,mass");
+        EXPECT_EQ(p.ch->wait(2000ms), fip::adapter::challenge::state::refused);
+        EXPECT_NE(p.ch->why().find("it speaks FIP version 1, this adapter version 2"), std::string::npos) << p.ch->why();
+        EXPECT_TRUE(p.ch->answered_failure());
+    }
+    {
+        challenged_peer p;
+        p.peer.send_frame("e4 tool 'mass': the adapter speaks FIP version 2, this tool version 1");
+        EXPECT_EQ(p.ch->wait(2000ms), fip::adapter::challenge::state::refused);
+        EXPECT_TRUE(p.ch->answered_failure());
+    }
+    {
+        challenged_peer p;
+        p.peer.close();
+        EXPECT_EQ(p.ch->wait(2000ms), fip::adapter::challenge::state::refused);
+        EXPECT_NE(p.ch->why().find("closed the connection"), std::string::npos) << p.ch->why();
+    }
+}
+
+TEST(Challenge, WithoutASecretOnlyTheVersionIsChecked)
+{
+    challenged_peer p(nullptr);
+    p.peer.send_frame("ahello2,mass");
+    EXPECT_EQ(p.ch->wait(2000ms), fip::adapter::challenge::state::admitted);
+    EXPECT_EQ(p.ch->prove_payload(), "");
+}
+
+TEST(Challenge, NamesThePeerByPidAndUid)
+{
+    {
+        auto [a, b] = fip::connection_pair();
+        auto who = fip::adapter::identify_peer(a);
+        EXPECT_EQ(who.pid, ::getpid()) << "SO_PEERCRED";
+        EXPECT_EQ(who.uid, ::getuid());
+    }
+    {
+        // TCP: the peer's socket is found in /proc/net/tcp (uid) and in /proc/<pid>/fd (pid).
+        fip::listener l(fip::endpoint::tcp("127.0.0.1", 0));
+        fip::connection client = fip::connect(l.local_endpoint(), 2000ms);
+        fip::connection server = l.accept(2000ms);
+        auto who = fip::adapter::identify_peer(server);
+        EXPECT_EQ(who.uid, ::getuid());
+        const std::string text = who.describe();
+        EXPECT_NE(text.find("pid " + std::to_string(::getpid()) + ", uid " + std::to_string(::getuid())),
+                  std::string::npos) << text;
+        EXPECT_TRUE(text.starts_with("tcp:127.0.0.1:")) << text;
+    }
+}
+
+// --- Connect mode: a tool started by hand, a secret file on both sides ----------------------------------------------
+
+namespace {
+
+fs::path secret_file(const fs::path& dir, const std::string& name, const std::string& content)
+{
+    const fs::path f = dir / name;
+    std::ofstream(f) << content << "\n";
+    ::chmod(f.c_str(), 0600);
+    return f;
+}
+
+/// A copy of echo_tcp that connects to `where` instead of starting its tool.
+fs::path connecting_echo(const fs::path& dir, const std::string& where)
+{
+    return test::fmu_variant("echo_tcp", dir, [&](nlohmann::json& j) {
+        j.erase("launch");
+        j["connect"] = where;
+    });
+}
+
+std::string listening_endpoint(const std::string& line)
+{
+    const auto at = line.find("tcp:");
+    return at == std::string::npos ? std::string() : line.substr(at);
+}
+
+/// One step of echo through `fmu`: y = gain · u = 2.5.
+double echo_once(const fs::path& fmu)
+{
+    fmi::fmu_instance e(fmi::fmu_package::open(fmu), "remote");
+    e.setup_experiment(sim_time{}, std::nullopt);
+    e.enter_initialization_mode();
+    e.exit_initialization_mode();
+    const fmi2ValueReference u[] = {test::vr_of(e, "u")}, y[] = {test::vr_of(e, "y")};
+    const fmi2Real in[] = {2.5};
+    e.set_real(u, in);
+    e.do_step(sim_time{}, 10ms);
+    fmi2Real out[1];
+    e.get_real(y, out);
+    e.terminate();
+    return out[0];
+}
+
+int exit_code(pid_t pid)
+{
+    int st = 0;
+    ::waitpid(pid, &st, 0);
+    return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+}
+
+} // namespace
+
+TEST(ConnectMode, ASharedSecretFileAuthenticatesBothEnds)
+{
+    test::temp_dir dir;
+    const auto secret = secret_file(dir.path(), "secret", "the secret both ends were given");
+    std::string line;
+    const pid_t tool = start_listening_tool(
+        {"--fip-listen", "tcp:0", "--fip-accept-timeout", "20000", "--fip-secret-file", secret.string()}, line);
+    ASSERT_GT(tool, 0);
+    const auto fmu = connecting_echo(dir.path(), listening_endpoint(line));
+    test::scoped_env env("FIP_SECRET_FILE", secret.string());
+    EXPECT_EQ(echo_once(fmu), 2.5);
+    EXPECT_EQ(exit_code(tool), 0) << "freed by the FMU";
+}
+
+TEST(ConnectMode, TheToolRefusesAnAdapterWithAnotherSecretOrNoneAndWaitsForTheRightOne)
+{
+    test::temp_dir dir;
+    const auto secret = secret_file(dir.path(), "secret", "the secret both ends were given");
+    const auto other = secret_file(dir.path(), "other", "a secret of some other deployment");
+    std::string line;
+    const pid_t tool = start_listening_tool(
+        {"--fip-listen", "tcp:0", "--fip-accept-timeout", "20000", "--fip-secret-file", secret.string()}, line);
+    ASSERT_GT(tool, 0);
+    const auto fmu = connecting_echo(dir.path(), listening_endpoint(line));
+    {
+        test::scoped_env env("FIP_SECRET_FILE", other.string());
+        try {
+            echo_once(fmu);
+            ADD_FAILURE() << "an adapter with another secret was served";
+        } catch (const error& e) {
+            EXPECT_NE(std::string(e.what()).find("refused the peer at tcp:127.0.0.1:"), std::string::npos) << e.what();
+            EXPECT_NE(std::string(e.what()).find("its answer to the challenge is wrong"), std::string::npos) << e.what();
+        }
+    }
+    try {
+        echo_once(fmu); // no FIP_SECRET_FILE at all
+        ADD_FAILURE() << "an adapter without the secret was served";
+    } catch (const error& e) {
+        EXPECT_NE(std::string(e.what()).find("without authenticating"), std::string::npos) << e.what();
+    }
+    test::scoped_env env("FIP_SECRET_FILE", secret.string());
+    EXPECT_EQ(echo_once(fmu), 2.5) << "the tool still waits for the adapter that knows the secret";
+    EXPECT_EQ(exit_code(tool), 0);
+}
+
+TEST(ConnectMode, WithoutASecretNothingIsAuthenticatedAsBefore)
+{
+    test::temp_dir dir;
+    std::string line;
+    const pid_t tool = start_listening_tool({"--fip-listen", "tcp:0", "--fip-accept-timeout", "20000"}, line);
+    ASSERT_GT(tool, 0);
+    EXPECT_EQ(echo_once(connecting_echo(dir.path(), listening_endpoint(line))), 2.5);
+    EXPECT_EQ(exit_code(tool), 0);
 }

@@ -1,9 +1,10 @@
-// fip-impostor ENDPOINT MARKER fip|garbage|silent: a local process that races the real tool to the adapter's FIP
+// fip-impostor ENDPOINT MARKER fip|garbage|silent|v1: a local process that races the real tool to the adapter's FIP
 // port at start-up (issue 21, finding 3). It connects to ENDPOINT, reads the adapter's first frame, creates the file
 // MARKER (the test starts the real tool only then, so the impostor is always first in line), and then
 //   fip      answers every command like a tool, without knowing any secret: every Real output is 4242;
 //   garbage  writes bytes that are not FIP;
-//   silent   says nothing.
+//   silent   says nothing;
+//   v1       answers like a tool built on FIP version 1 (launched as the tool itself: the old-tool test).
 // It stays connected until the adapter closes the connection.
 // Exit status: 0 the adapter instantiated it (it got 'cinst': the hijack worked), 3 the adapter closed the
 // connection before that (refused), 2 bad usage, 1 could not connect.
@@ -78,11 +79,11 @@ std::string answer(const std::string& command, std::vector<fip::variable_decl>& 
 int main(int argc, char** argv)
 {
     if (argc != 4) {
-        std::fprintf(stderr, "usage: fip-impostor ENDPOINT MARKER fip|garbage|silent\n");
+        std::fprintf(stderr, "usage: fip-impostor ENDPOINT MARKER fip|garbage|silent|v1\n");
         return 2;
     }
     const std::string mode = argv[3];
-    if (mode != "fip" && mode != "garbage" && mode != "silent") {
+    if (mode != "fip" && mode != "garbage" && mode != "silent" && mode != "v1") {
         std::fprintf(stderr, "fip-impostor: unknown mode '%s'\n", mode.c_str());
         return 2;
     }
@@ -102,6 +103,12 @@ int main(int argc, char** argv)
         if (mode == "garbage") conn.send_raw("HTTP/1.1 200 OK\r\n\r\nnot FIP at all\n");
         for (;;) {
             if (mode == "fip") conn.send_frame(answer(command, outputs, got_inst));
+            // What the version-1 stub answered to anything but chello1.
+            if (mode == "v1")
+                conn.send_frame(command.rfind("chello", 0) == 0
+                                    ? "e4 tool 'mass': the adapter speaks FIP version " + command.substr(6) +
+                                          ", this tool version 1: build the FMU and the tool from the same release"
+                                    : "e3 tool 'mass': expected 'chello' before any other command");
             conn.receive_frame(command, fip::forever);
         }
     } catch (const std::exception& e) {
