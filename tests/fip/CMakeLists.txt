@@ -9,8 +9,10 @@ adas_fip_test(test_fip_frame test_fip_frame.cpp)
 adas_fip_test(test_fip_values test_fip_values.cpp)
 adas_fip_test(test_fip_transport test_fip_transport.cpp)
 adas_fip_test(test_fip_tool test_fip_tool.cpp)
+adas_fip_test(test_fip_auth test_fip_auth.cpp)
 # PROTOCOL.md's worked example is checked frame by frame, so the document cannot drift from the codec.
 target_compile_definitions(test_fip_values PRIVATE ADAS_FIP_PROTOCOL_MD="${CMAKE_CURRENT_SOURCE_DIR}/../../fip/PROTOCOL.md")
+target_compile_definitions(test_fip_auth PRIVATE ADAS_FIP_PROTOCOL_MD="${CMAKE_CURRENT_SOURCE_DIR}/../../fip/PROTOCOL.md")
 
 # --- adapter side (test_adapter*, test_e2e*) below ---
 add_subdirectory(tools)
@@ -25,7 +27,7 @@ function(adas_adapter_test name)
   target_compile_definitions(${name} PRIVATE ADAS_TEST_FMU_DIR="${ADAS_FMU_DIR}"
     ADAS_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ADAS_TEST_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
   get_property(tool_fmus GLOBAL PROPERTY ADAS_TOOL_FMUS)
-  add_dependencies(${name} ${tool_fmus} mass_native_fmu clock_fmu gain_fmu fip-package fip-test-tool adas-cosim)
+  add_dependencies(${name} ${tool_fmus} mass_native_fmu clock_fmu gain_fmu fip-package fip-test-tool fip-impostor adas-cosim)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
 endfunction()
 adas_adapter_test(test_adapter test_adapter.cpp)

@@ -4,10 +4,12 @@
 // read from /proc (/proc/<pid>/fd and /proc/net/tcp, tcp6), not from what the code says about itself.
 #include <arpa/inet.h>
 #include <signal.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -21,6 +23,10 @@
 
 #include "adapter_support.h"
 #include "adas/core/error.h"
+#include "adas/fip/auth.h"
+#include "adas/fip/protocol.h"
+#include "adas/fip/transport.h"
+#include "tool_gate.h"
 #include "support/test_system.h"
 
 using namespace adas;
@@ -187,4 +193,407 @@ TEST(Loopback, ToolListensOnLoopbackUnlessAnAddressIsNamed)
         EXPECT_EQ(sockets[0].local, "0.0.0.0");
         stop(tool);
     }
+}
+
+// --- Start-up authentication (issue 21, finding 3) ------------------------------------------------------------------
+// A local process that reaches the adapter's listening socket before the real tool must not become the tool: each
+// peer has to answer a challenge with the launch's secret, which only the launched tool has (docs/fip.md).
+
+namespace {
+
+/// The mass model through `fmu`: 2 kg, damping 0.25, a sine force, `steps` steps of 1 ms; the positions.
+std::vector<double> mass_run(std::shared_ptr<const fmi::fmu_package> fmu, fmi::instance_options o, int steps)
+{
+    fmi::fmu_instance m(std::move(fmu), "mass1", o);
+    m.setup_experiment(sim_time{}, std::nullopt);
+    const fmi2ValueReference params[] = {test::vr_of(m, "mass"), test::vr_of(m, "damping")};
+    const fmi2Real values[] = {2.0, 0.25};
+    m.set_real(params, values);
+    m.enter_initialization_mode();
+    m.exit_initialization_mode();
+    const fmi2ValueReference force[] = {test::vr_of(m, "force")}, pos[] = {test::vr_of(m, "position")};
+    std::vector<double> out;
+    sim_time t{};
+    const sim_duration h = std::chrono::milliseconds(1);
+    for (int k = 0; k < steps; ++k) {
+        const fmi2Real f[] = {std::sin(0.01 * k) * 3.0};
+        m.set_real(force, f);
+        m.do_step(t, h);
+        t += h;
+        fmi2Real x[1];
+        m.get_real(pos, x);
+        out.push_back(x[0]);
+    }
+    m.terminate();
+    return out;
+}
+
+struct race_result {
+    std::vector<double> positions;
+    std::string error;      ///< what the run threw, if it failed
+    pid_t impostor = 0;
+    int impostor_exit = -1; ///< fip-impostor: 0 it was instantiated (hijack), 3 refused
+    std::string log;        ///< everything the FMU logged
+};
+
+/// Runs a copy of FMU `name` (mass over TCP or a Unix socket) whose tool starts only once fip-impostor, speaking
+/// `mode`, has connected to the adapter and read its first frame: the impostor always wins the race. It finds the
+/// port as an attacker does, in /proc/net/tcp (the test process's listening socket); a Unix socket's path from the
+/// adapter's log.
+race_result race_impostor(const std::string& name, const std::string& mode)
+{
+    test::temp_dir dir;
+    const fs::path marker = dir.path() / "impostor-connected";
+    const auto fmu = test::fmu_variant(name, dir.path(), [&](nlohmann::json& j) {
+        nlohmann::json cmd = {"/bin/sh", "-c",
+                              "while [ ! -e \"$FIP_TEST_MARKER\" ]; do sleep 0.01; done; exec \"$0\" \"$@\""};
+        for (const auto& a : j["launch"]["command"]) cmd.push_back(a);
+        j["launch"]["command"] = cmd;
+        j["launch"]["env"]["FIP_TEST_MARKER"] = marker.string();
+    });
+    test::scoped_env timeout("FIP_CONNECT_TIMEOUT", "5");
+    race_result r;
+    test::log_capture log;
+    std::thread run([&] {
+        fmi::instance_options o;
+        o.logging_on = true;
+        o.sink = log.sink();
+        try {
+            r.positions = mass_run(fmi::fmu_package::open(fmu), o, 200);
+        } catch (const std::exception& e) {
+            r.error = e.what();
+        }
+    });
+    std::string where;
+    EXPECT_TRUE(test::eventually([&] {
+        if (name.find("tcp") != std::string::npos) {
+            for (const auto& s : tcp_sockets_of(::getpid()))
+                if (s.listening) where = "tcp:127.0.0.1:" + std::to_string(s.port);
+        } else {
+            const std::string started = log.find("started tool pid");
+            if (const auto at = started.find("unix:"); at != std::string::npos)
+                where = started.substr(at, started.find_first_of(" \n", at) - at);
+        }
+        return !where.empty();
+    }, 5s)) << "the adapter's endpoint was not found";
+    if (!where.empty()) {
+        r.impostor = ::fork();
+        if (r.impostor == 0) {
+            const std::string exe = std::string(ADAS_TEST_BIN_DIR) + "/fip-impostor";
+            ::execl(exe.c_str(), exe.c_str(), where.c_str(), marker.c_str(), mode.c_str(), static_cast<char*>(nullptr));
+            ::_exit(127);
+        }
+    }
+    run.join();
+    if (r.impostor > 0) {
+        // It exits when the adapter closes its connection; a hijacking one after cfree.
+        if (!test::eventually([&] { return !test::alive(r.impostor); }, 10s)) ::kill(r.impostor, SIGKILL);
+        int st = 0;
+        ::waitpid(r.impostor, &st, 0);
+        r.impostor_exit = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+    }
+    r.log = log.all();
+    return r;
+}
+
+std::vector<double> native_positions()
+{
+    return mass_run(test::open_fmu("mass_native"), {}, 200);
+}
+
+void expect_refused_and_correct(const race_result& r)
+{
+    EXPECT_EQ(r.error, "") << r.log;
+    EXPECT_EQ(r.positions, native_positions()) << "the results come from the real tool" << "\n" << r.log;
+    EXPECT_EQ(r.impostor_exit, 3) << "fip-impostor: 0 = the adapter took it for the tool, 3 = refused\n" << r.log;
+    EXPECT_NE(r.log.find("refused"), std::string::npos) << r.log;
+    EXPECT_NE(r.log.find("pid " + std::to_string(r.impostor)), std::string::npos)
+        << "the intruder is named by its pid\n" << r.log;
+}
+
+} // namespace
+
+TEST(Impostor, SpeakingFipOverTcpWithoutTheSecretIsRefusedAndTheToolsResultsAreUsed)
+{
+    expect_refused_and_correct(race_impostor("mass_tcp", "fip"));
+}
+
+TEST(Impostor, SpeakingGarbageOverTcpDoesNotFailTheRun)
+{
+    expect_refused_and_correct(race_impostor("mass_tcp", "garbage"));
+}
+
+TEST(Impostor, SilentOnTcpDoesNotKeepTheToolOut)
+{
+    expect_refused_and_correct(race_impostor("mass_tcp", "silent"));
+}
+
+TEST(Impostor, SpeakingFipOnTheUnixSocketWithoutTheSecretIsRefused)
+{
+    expect_refused_and_correct(race_impostor("mass", "fip"));
+}
+
+TEST(Impostor, AToolOfFipVersion1IsReportedAtOnceNotTakenForAnIntruder)
+{
+    // The refused peer is the launched process itself: no reason to wait for the start-up time-out.
+    test::temp_dir dir;
+    const auto fmu = test::fmu_variant("mass", dir.path(), [&](nlohmann::json& j) {
+        j["launch"]["command"] = {std::string(ADAS_TEST_BIN_DIR) + "/fip-impostor", "${FIP_ENDPOINT}",
+                                  (dir.path() / "marker").string(), "v1"};
+    });
+    test::scoped_env timeout("FIP_CONNECT_TIMEOUT", "60");
+    try {
+        fmi::fmu_instance m(fmi::fmu_package::open(fmu), "old");
+        ADD_FAILURE() << "a version-1 tool was coupled";
+    } catch (const error& e) {
+        const std::string m = e.what();
+        EXPECT_NE(m.find("cannot authenticate to the adapter"), std::string::npos) << m;
+        EXPECT_NE(m.find("the adapter speaks FIP version 2, this tool version 1"), std::string::npos) << m;
+        EXPECT_EQ(m.find("did not connect"), std::string::npos) << "not the time-out: " << m;
+    }
+}
+
+// --- The adapter's side of the challenge, alone -------------------------------------------------------------------
+
+namespace {
+
+const std::string launch_secret = "0f1e2d3c4b5a69788796a5b4c3d2e1f00f1e2d3c4b5a69788796a5b4c3d2e1f0";
+
+/// The adapter end under test and the peer's end, after the peer has read `chello2` and the adapter's nonce.
+struct challenged_peer {
+    fip::connection peer;
+    std::unique_ptr<fip::adapter::challenge> ch;
+    fip::nonce adapter_nonce{};
+
+    explicit challenged_peer(const std::string* secret = &launch_secret)
+    {
+        auto [adapter_end, peer_end] = fip::connection_pair();
+        peer = std::move(peer_end);
+        ch = std::make_unique<fip::adapter::challenge>(std::move(adapter_end), fip::adapter::peer_info{}, secret);
+        EXPECT_EQ(peer.receive_frame(1000ms), "chello2");
+        if (!secret) return;
+        const std::string auth = peer.receive_frame(1000ms);
+        fip::cursor c(auth);
+        c.expect("cauth");
+        adapter_nonce = fip::read_auth(c);
+    }
+    /// Sends `aauth` with a fresh tool nonce and the proof made with `secret`; returns the tool nonce.
+    fip::nonce answer(const std::string& secret)
+    {
+        const fip::nonce mine = fip::random_nonce();
+        std::string a;
+        fip::append_auth_ack(a, {mine, fip::tool_proof(secret, adapter_nonce, mine)});
+        peer.send_frame(a);
+        return mine;
+    }
+};
+
+} // namespace
+
+TEST(Challenge, AdmitsThePeerThatProvesTheSecretAndProvesItselfInTurn)
+{
+    challenged_peer p;
+    EXPECT_EQ(p.ch->poll(), fip::adapter::challenge::state::waiting);
+    p.peer.send_frame("l1 logFip: a record before the answer");
+    p.peer.send_frame("ahello2,mass");
+    const fip::nonce tool_nonce = p.answer(launch_secret);
+    ASSERT_EQ(p.ch->wait(2000ms), fip::adapter::challenge::state::admitted) << p.ch->why();
+    EXPECT_EQ(p.ch->hello().tool_name, "mass");
+    EXPECT_EQ(p.ch->early_logs(), std::vector<std::string>{"l1 logFip: a record before the answer"});
+    const std::string prove = p.ch->prove_payload();
+    fip::cursor c(prove);
+    c.expect("cprove");
+    EXPECT_TRUE(fip::same_proof(fip::read_prove(c), fip::adapter_proof(launch_secret, p.adapter_nonce, tool_nonce)));
+}
+
+TEST(Challenge, RefusesAWrongAnswerAndClosesTheConnection)
+{
+    challenged_peer p;
+    p.peer.send_frame("ahello2,mass");
+    p.answer("a guessed secret, not the launch's one");
+    EXPECT_EQ(p.ch->wait(2000ms), fip::adapter::challenge::state::refused);
+    EXPECT_NE(p.ch->why().find("its answer to the challenge is wrong"), std::string::npos) << p.ch->why();
+    EXPECT_FALSE(p.ch->answered_failure()) << "an intruder, not a tool that cannot authenticate";
+    EXPECT_THROW(p.peer.receive_frame(1000ms), fip::connection_closed) << "nothing more for a refused peer";
+}
+
+TEST(Challenge, RefusesAReplayedAnswer)
+{
+    // An answer recorded from another connection proves nothing: this one's nonce is new.
+    challenged_peer first, second;
+    first.peer.send_frame("ahello2,mass");
+    const fip::nonce nt = first.answer(launch_secret);
+    ASSERT_EQ(first.ch->wait(2000ms), fip::adapter::challenge::state::admitted);
+    std::string replay;
+    fip::append_auth_ack(replay, {nt, fip::tool_proof(launch_secret, first.adapter_nonce, nt)});
+    second.peer.send_frame("ahello2,mass");
+    second.peer.send_frame(replay);
+    EXPECT_EQ(second.ch->wait(2000ms), fip::adapter::challenge::state::refused);
+}
+
+TEST(Challenge, RefusesGarbageAnOldVersionAndAFailure)
+{
+    {
+        challenged_peer p;
+        p.peer.send_raw("GET / HTTP/1.1\r\n\r\n");
+        EXPECT_EQ(p.ch->wait(2000ms), fip::adapter::challenge::state::refused);
+        EXPECT_NE(p.ch->why().find("it does not speak FIP"), std::string::npos) << p.ch->why();
+    }
+    {
+        challenged_peer p;
+        p.peer.send_frame("ahello1,mass");
+        EXPECT_EQ(p.ch->wait(2000ms), fip::adapter::challenge::state::refused);
+        EXPECT_NE(p.ch->why().find("it speaks FIP version 1, this adapter version 2"), std::string::npos) << p.ch->why();
+        EXPECT_TRUE(p.ch->answered_failure());
+    }
+    {
+        challenged_peer p;
+        p.peer.send_frame("e4 tool 'mass': the adapter speaks FIP version 2, this tool version 1");
+        EXPECT_EQ(p.ch->wait(2000ms), fip::adapter::challenge::state::refused);
+        EXPECT_TRUE(p.ch->answered_failure());
+    }
+    {
+        challenged_peer p;
+        p.peer.close();
+        EXPECT_EQ(p.ch->wait(2000ms), fip::adapter::challenge::state::refused);
+        EXPECT_NE(p.ch->why().find("closed the connection"), std::string::npos) << p.ch->why();
+    }
+}
+
+TEST(Challenge, WithoutASecretOnlyTheVersionIsChecked)
+{
+    challenged_peer p(nullptr);
+    p.peer.send_frame("ahello2,mass");
+    EXPECT_EQ(p.ch->wait(2000ms), fip::adapter::challenge::state::admitted);
+    EXPECT_EQ(p.ch->prove_payload(), "");
+}
+
+TEST(Challenge, NamesThePeerByPidAndUid)
+{
+    {
+        auto [a, b] = fip::connection_pair();
+        auto who = fip::adapter::identify_peer(a);
+        EXPECT_EQ(who.pid, ::getpid()) << "SO_PEERCRED";
+        EXPECT_EQ(who.uid, ::getuid());
+    }
+    {
+        // TCP: the peer's socket is found in /proc/net/tcp (uid) and in /proc/<pid>/fd (pid).
+        fip::listener l(fip::endpoint::tcp("127.0.0.1", 0));
+        fip::connection client = fip::connect(l.local_endpoint(), 2000ms);
+        fip::connection server = l.accept(2000ms);
+        auto who = fip::adapter::identify_peer(server);
+        EXPECT_EQ(who.uid, ::getuid());
+        const std::string text = who.describe();
+        EXPECT_NE(text.find("pid " + std::to_string(::getpid()) + ", uid " + std::to_string(::getuid())),
+                  std::string::npos) << text;
+        EXPECT_TRUE(text.starts_with("tcp:127.0.0.1:")) << text;
+    }
+}
+
+// --- Connect mode: a tool started by hand, a secret file on both sides ----------------------------------------------
+
+namespace {
+
+fs::path secret_file(const fs::path& dir, const std::string& name, const std::string& content)
+{
+    const fs::path f = dir / name;
+    std::ofstream(f) << content << "\n";
+    ::chmod(f.c_str(), 0600);
+    return f;
+}
+
+/// A copy of echo_tcp that connects to `where` instead of starting its tool.
+fs::path connecting_echo(const fs::path& dir, const std::string& where)
+{
+    return test::fmu_variant("echo_tcp", dir, [&](nlohmann::json& j) {
+        j.erase("launch");
+        j["connect"] = where;
+    });
+}
+
+std::string listening_endpoint(const std::string& line)
+{
+    const auto at = line.find("tcp:");
+    return at == std::string::npos ? std::string() : line.substr(at);
+}
+
+/// One step of echo through `fmu`: y = gain · u = 2.5.
+double echo_once(const fs::path& fmu)
+{
+    fmi::fmu_instance e(fmi::fmu_package::open(fmu), "remote");
+    e.setup_experiment(sim_time{}, std::nullopt);
+    e.enter_initialization_mode();
+    e.exit_initialization_mode();
+    const fmi2ValueReference u[] = {test::vr_of(e, "u")}, y[] = {test::vr_of(e, "y")};
+    const fmi2Real in[] = {2.5};
+    e.set_real(u, in);
+    e.do_step(sim_time{}, 10ms);
+    fmi2Real out[1];
+    e.get_real(y, out);
+    e.terminate();
+    return out[0];
+}
+
+int exit_code(pid_t pid)
+{
+    int st = 0;
+    ::waitpid(pid, &st, 0);
+    return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+}
+
+} // namespace
+
+TEST(ConnectMode, ASharedSecretFileAuthenticatesBothEnds)
+{
+    test::temp_dir dir;
+    const auto secret = secret_file(dir.path(), "secret", "the secret both ends were given");
+    std::string line;
+    const pid_t tool = start_listening_tool(
+        {"--fip-listen", "tcp:0", "--fip-accept-timeout", "20000", "--fip-secret-file", secret.string()}, line);
+    ASSERT_GT(tool, 0);
+    const auto fmu = connecting_echo(dir.path(), listening_endpoint(line));
+    test::scoped_env env("FIP_SECRET_FILE", secret.string());
+    EXPECT_EQ(echo_once(fmu), 2.5);
+    EXPECT_EQ(exit_code(tool), 0) << "freed by the FMU";
+}
+
+TEST(ConnectMode, TheToolRefusesAnAdapterWithAnotherSecretOrNoneAndWaitsForTheRightOne)
+{
+    test::temp_dir dir;
+    const auto secret = secret_file(dir.path(), "secret", "the secret both ends were given");
+    const auto other = secret_file(dir.path(), "other", "a secret of some other deployment");
+    std::string line;
+    const pid_t tool = start_listening_tool(
+        {"--fip-listen", "tcp:0", "--fip-accept-timeout", "20000", "--fip-secret-file", secret.string()}, line);
+    ASSERT_GT(tool, 0);
+    const auto fmu = connecting_echo(dir.path(), listening_endpoint(line));
+    {
+        test::scoped_env env("FIP_SECRET_FILE", other.string());
+        try {
+            echo_once(fmu);
+            ADD_FAILURE() << "an adapter with another secret was served";
+        } catch (const error& e) {
+            EXPECT_NE(std::string(e.what()).find("refused the peer at tcp:127.0.0.1:"), std::string::npos) << e.what();
+            EXPECT_NE(std::string(e.what()).find("its answer to the challenge is wrong"), std::string::npos) << e.what();
+        }
+    }
+    try {
+        echo_once(fmu); // no FIP_SECRET_FILE at all
+        ADD_FAILURE() << "an adapter without the secret was served";
+    } catch (const error& e) {
+        EXPECT_NE(std::string(e.what()).find("without authenticating"), std::string::npos) << e.what();
+    }
+    test::scoped_env env("FIP_SECRET_FILE", secret.string());
+    EXPECT_EQ(echo_once(fmu), 2.5) << "the tool still waits for the adapter that knows the secret";
+    EXPECT_EQ(exit_code(tool), 0);
+}
+
+TEST(ConnectMode, WithoutASecretNothingIsAuthenticatedAsBefore)
+{
+    test::temp_dir dir;
+    std::string line;
+    const pid_t tool = start_listening_tool({"--fip-listen", "tcp:0", "--fip-accept-timeout", "20000"}, line);
+    ASSERT_GT(tool, 0);
+    EXPECT_EQ(echo_once(connecting_echo(dir.path(), listening_endpoint(line))), 2.5);
+    EXPECT_EQ(exit_code(tool), 0);
 }
