@@ -35,6 +35,7 @@ TEST(PlatformConfig, ParsesAFullFile)
   "vecus": [
     {"name": "lka", "firmware": "fw/lka.elf", "clock_hz": 200000000, "ram_size": "32MiB",
      "uart": {"file": "lka.log", "console": true, "prefix": "[lka] "}, "trace_file": "lka.trace.csv",
+     "trace_names": "../build/lka-names.json",
      "gdb_port": 1234, "gdb_wait": false, "on_fault": "guest", "vfp_at_reset": false, "timclk_hz": 2000000,
      "rom": {"base": "0x08000000", "size": "64KiB"}},
     {"firmware": "/abs/atc.elf", "uart": "atc.log"}
@@ -56,6 +57,7 @@ TEST(PlatformConfig, ParsesAFullFile)
     EXPECT_TRUE(a.uart.console);
     EXPECT_EQ(a.uart.console_prefix, "[lka] ");
     EXPECT_EQ(a.trace_file, "/cfg/lka.trace.csv");
+    EXPECT_EQ(a.trace_names, "/build/lka-names.json");
     EXPECT_EQ(a.gdb_port, 1234);
     EXPECT_FALSE(a.gdb_wait);
     EXPECT_EQ(a.cpu.on_fault, fault_policy::guest);
@@ -110,6 +112,16 @@ TEST(PlatformConfig, ErrorsNameFileLineAndPath)
     EXPECT_NE(error_of(R"({"vecus": [{"firmware": "a", "gdb_port": 5}, {"firmware": "b", "gdb_port": 5}]})").find("port 5 is used twice"),
               std::string::npos);
     EXPECT_NE(error_of(R"({"vecus": [{"firmware": "a", "name": "ecu 0"}]})").find("not a valid vECU name"), std::string::npos);
+    EXPECT_NE(error_of(R"({"vecus": [{"firmware": "a", "trace_names": "n.json"}]})")
+                  .find("vecus[0].trace_names: names a trace's tasks and ISRs, but the vECU has no \"trace_file\""),
+              std::string::npos);
+}
+
+TEST(PlatformConfig, TraceNamesGoBesideTheTrace)
+{
+    EXPECT_EQ(trace_names_beside("/out/scd_ecu1.trace.csv"), "/out/scd_ecu1.names.json");
+    EXPECT_EQ(trace_names_beside("/out/lka.csv"), "/out/lka.names.json");
+    EXPECT_EQ(trace_names_beside("trace"), "trace.names.json");
 }
 
 TEST(PlatformConfig, AnOverlappingRomNamesTheFileLineAndWhatItCovers)

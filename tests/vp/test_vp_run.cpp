@@ -74,6 +74,32 @@ TEST(VpRun, TwoVecusFromAPlatformFile)
     EXPECT_NE(log.str().find("int_arith: 13/13 ok"), std::string::npos) << "the UART file is written too";
 }
 
+// A trace's task and ISR names are copied beside it, so that the trace reads alone wherever it was written.
+TEST(VpRun, TraceNamesAreCopiedBesideTheTrace)
+{
+    adas::vp::test::temp_dir dir;
+    std::filesystem::create_directories(dir / "fw");
+    const std::string names = R"({"tasks": [{"id": 0, "name": "LKA"}], "isrs": []})";
+    std::ofstream(dir / "fw" / "os_cfg-names.json") << names;
+    auto platform = [&](const std::string& names_file) {
+        std::ofstream(dir / "p.json") << R"({"vecus": [{"name": "lka", "firmware": ")" << fw("hello")
+                                      << R"(", "uart": "none", "trace_file": "lka.trace.csv", "trace_names": ")"
+                                      << names_file << R"("}]})";
+        return (dir / "p.json").string();
+    };
+    const auto r = adas::test::run_command(vp_run() + " -q " + platform("fw/os_cfg-names.json"));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_TRUE(std::filesystem::is_regular_file(dir / "lka.trace.csv"));
+    std::stringstream copy;
+    copy << std::ifstream(dir / "lka.names.json").rdbuf();
+    EXPECT_EQ(copy.str(), names);
+
+    const auto missing = adas::test::run_command(vp_run() + " -q " + platform("fw/missing.json"));
+    EXPECT_EQ(missing.exit_code, 1) << missing.output;
+    EXPECT_NE(missing.output.find("lka: cannot copy the trace_names file " + (dir / "fw" / "missing.json").string()),
+              std::string::npos) << missing.output;
+}
+
 TEST(VpRun, GuestFaultIsAnErrorWithThePc)
 {
     const auto image = load_elf(adas::vp::test::firmware("fault_data"));

@@ -179,8 +179,8 @@ vecu_config parse_vecu(const reader& r, const json& j, const std::string& ptr, u
 {
     if (!j.is_object()) r.fail(ptr, "expected an object describing a vECU");
     r.only_keys(j, ptr,
-                {"name", "firmware", "clock_hz", "ram_size", "rom", "timclk_hz", "uart", "trace_file", "gdb_port", "gdb_wait",
-                 "on_fault", "vfp_at_reset", "can_bus"});
+                {"name", "firmware", "clock_hz", "ram_size", "rom", "timclk_hz", "uart", "trace_file", "trace_names",
+                 "gdb_port", "gdb_wait", "on_fault", "vfp_at_reset", "can_bus"});
     vecu_config v;
     v.name = j.contains("name") ? r.string(j["name"], ptr + "/name") : "ecu" + std::to_string(index);
     if (v.name.empty() || !std::all_of(v.name.begin(), v.name.end(), [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; }))
@@ -236,6 +236,11 @@ vecu_config parse_vecu(const reader& r, const json& j, const std::string& ptr, u
         }
     }
     if (j.contains("trace_file")) v.trace_file = r.path(j["trace_file"], ptr + "/trace_file");
+    if (j.contains("trace_names")) {
+        if (!j.contains("trace_file"))
+            r.fail(ptr + "/trace_names", "names a trace's tasks and ISRs, but the vECU has no \"trace_file\": add one");
+        v.trace_names = r.path(j["trace_names"], ptr + "/trace_names");
+    }
     if (j.contains("gdb_port")) v.gdb_port = static_cast<int>(r.unsigned_value(j["gdb_port"], ptr + "/gdb_port", 0, 65535));
     if (j.contains("gdb_wait")) v.gdb_wait = r.boolean(j["gdb_wait"], ptr + "/gdb_wait");
     if (j.contains("on_fault")) {

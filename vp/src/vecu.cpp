@@ -30,6 +30,17 @@ std::string mib(std::uint64_t bytes)
 }
 } // namespace
 
+std::filesystem::path trace_names_beside(const std::filesystem::path& trace_file)
+{
+    std::string name = trace_file.filename().string();
+    const std::string suffix = ".trace.csv";
+    if (name.size() > suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0)
+        name.erase(name.size() - suffix.size());
+    else
+        name = trace_file.stem().string();
+    return trace_file.parent_path() / (name + ".names.json");
+}
+
 vecu::vecu(sc_core::sc_module_name name, const vecu_config& config)
     : sc_core::sc_module(name), config_(config), ctx_(basename()), bus_("bus"), ram_("ram", config.ram_size),
       vic_("vic", ctx_), timer01_("timer01", ctx_, config.timclk_hz), timer23_("timer23", ctx_, config.timclk_hz),
@@ -70,6 +81,17 @@ vecu::vecu(sc_core::sc_module_name name, const vecu_config& config)
         trace_file_.open(config.trace_file, std::ios::trunc);
         if (!trace_file_) throw error(ctx_.name() + ": cannot write the trace file " + config.trace_file.string());
         trace_file_ << "time_ns,value\n";
+        if (!config.trace_names.empty()) {
+            namespace fs = std::filesystem;
+            const auto names = trace_names_beside(config.trace_file);
+            std::error_code ec;
+            const bool same = fs::equivalent(config.trace_names, names, ec); // false when names is new
+            ec.clear();
+            if (!same) fs::copy_file(config.trace_names, names, fs::copy_options::overwrite_existing, ec);
+            if (ec)
+                throw error(ctx_.name() + ": cannot copy the trace_names file " + config.trace_names.string() + " to " +
+                            names.string() + ": " + ec.message() + " (oil-gen writes it when the firmware is built)");
+        }
     }
     if (config.gdb_port != 0) {
         gdb_ = std::make_unique<gdb_server>(ctx_, cpu_, config.gdb_port < 0 ? 0 : config.gdb_port);

@@ -54,10 +54,17 @@ struct vecu_config {
     std::uint64_t timclk_hz = 1'000'000;  ///< SP804 reference clock
     uart_output uart;
     std::filesystem::path trace_file;     ///< trace-port records as CSV (empty: none)
+    /// The task and ISR names of the trace's ids (oil-gen's os_cfg-names.json), copied beside the trace file
+    /// (trace_names_beside) so that a trace reads alone wherever it is written; empty: none.
+    std::filesystem::path trace_names;
     int gdb_port = 0;                     ///< 0: no GDB server
     bool gdb_wait = true;                 ///< with a GDB server: halt at reset until gdb attaches and continues
     std::string can_bus_name;             ///< the CAN bus its controller is on (empty: the platform's first)
 };
+
+/// Where a trace's names go: beside `trace_file`, "x.trace.csv" → "x.names.json" (any other "x.csv" → "x.names.json"),
+/// the pair `adas-cosim report` and scripts/task_trace.py read.
+std::filesystem::path trace_names_beside(const std::filesystem::path& trace_file);
 
 /// A vECU's life.
 enum class vecu_state { running, exited, faulted, killed };
