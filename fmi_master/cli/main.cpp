@@ -115,6 +115,9 @@ int run_command(run_args& a)
     std::error_code ec;
     fs::create_directories(out, ec);
     if (ec) throw adas::error("cannot create output directory " + out.string() + ": " + ec.message());
+    // Every tool writes its outputs into the run's folder (vp.fmu: task and CAN traces, vp_stats.json), so runs
+    // into different folders never share a file (docs/master.md "Outputs").
+    ::setenv("ADAS_OUT_DIR", fs::absolute(out).lexically_normal().c_str(), 1);
 
     adas::master::execution ex(system, opt);
     adas::master::csv_recorder csv(out / "results.csv", a.decimation);

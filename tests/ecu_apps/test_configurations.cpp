@@ -125,11 +125,13 @@ TEST(ScbTaskTrace, AtcAndLkaExecutionTimesFromTheTaskTrace)
     temp_dir dir;
     const auto csv = drive("country_scb", dir, 3);
     ASSERT_GT(csv.at("time").size(), 1400u) << "3 s at 2 ms";
-    const auto names = fs::path(ADAS_TEST_FIRMWARE_DIR) / "osek" / "sc_scb" / "os_cfg-names.json";
+    // The run wrote the trace into its folder with its names beside it (oil-gen's os_cfg-names.json).
+    const auto out = dir.path() / "out_country_scb";
     const auto report = dir.path() / "report.json";
     const auto r = adas::test::run_command("/usr/bin/python3 " + std::string(ADAS_TEST_SOURCE_DIR) +
-                                           "/scripts/task_trace.py " + (dir.path() / "scb.trace.csv").string() +
-                                           " --names " + names.string() + " --json " + report.string());
+                                           "/scripts/task_trace.py " + (out / "scb.trace.csv").string() +
+                                           " --names " + (out / "scb.names.json").string() +
+                                           " --json " + report.string());
     ASSERT_EQ(r.exit_code, 0) << r.output;
     std::cout << r.output;
     std::ifstream in(report);

@@ -25,7 +25,8 @@ def scenario_for_build(name, fmu_dir, dest_dir):
 
 
 def scd_platform_for_build(firmware_dir, trace_dir, dest):
-    """ecu_apps/sc/scd/platform.json with this build's firmware and its task traces in trace_dir, written to dest."""
+    """ecu_apps/sc/scd/platform.json with this build's firmware and its task traces in trace_dir, written to dest
+    (under adas-cosim run the traces go into the run's --out whatever trace_dir is)."""
     platform = (ROOT / "ecu_apps" / "sc" / "scd" / "platform.json").read_text()
     platform = platform.replace("../../../build/firmware/", str(firmware_dir).rstrip("/") + "/")
     platform = platform.replace("../../../build/", str(trace_dir) + "/")

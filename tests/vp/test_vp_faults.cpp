@@ -144,7 +144,7 @@ TEST_F(VpFaults, FirmwareFaultInACoSimulationStopsTheRunWithTheVecuAndPc)
     EXPECT_EQ(summary["status"], "error");
     EXPECT_NE(summary["error"].get<std::string>().find(pc), std::string::npos);
     std::stringstream uart;
-    uart << std::ifstream(d / "brake_ecu.uart").rdbuf();
+    uart << std::ifstream(d / "out" / "brake_ecu.uart").rdbuf(); // the platform's UART file, in the run's folder
     EXPECT_NE(uart.str().find("about to fault"), std::string::npos) << "the UART file is kept: " << uart.str();
     expect_nothing_left(r.output);
 }

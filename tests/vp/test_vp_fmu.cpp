@@ -13,6 +13,7 @@
 
 #include "adas/vp/dbc.h"
 #include "support/process.h"
+#include "support/results_csv.h"
 #include "support/test_system.h"
 #include "vp_test_support.h"
 
@@ -280,6 +281,97 @@ TEST(VpFmu, ARelativePlatformIsFoundNextToTheScenario)
     EXPECT_NE(bad.output.find("platform 'missing.elf' not found"), std::string::npos) << bad.output;
     EXPECT_NE(bad.output.find((d / "scen" / "missing.elf").string() + " next to the scenario " + ssd.string()),
               std::string::npos) << bad.output;
+}
+
+namespace {
+
+/// The 0x200 frames (RBS_LaneGeometry, one per 2 ms) of a candump log.
+std::size_t lane_frames(const std::filesystem::path& log)
+{
+    std::size_t n = 0;
+    for (const auto& l : read_trace(log)) n += l.id == 0x200;
+    return n;
+}
+
+/// The files directly in `dir`, by name.
+std::set<std::string> files_in(const std::filesystem::path& dir)
+{
+    std::set<std::string> names;
+    for (const auto& e : std::filesystem::directory_iterator(dir)) names.insert(e.path().filename().string());
+    return names;
+}
+
+} // namespace
+
+// A plain run writes the VP's outputs into its --out (docs/vp-residual-bus.md "Outputs"): the CAN trace, vp_stats.json,
+// the vECU's task trace and UART file under the platform file's names and the trace's names beside it; nothing where
+// the platform file points. Runs into two folders keep their own files; an explicit can_trace still wins.
+TEST(VpFmu, APlainRunWritesItsOutputsIntoItsFolder)
+{
+    adas::test_support::temp_dir d;
+    std::filesystem::create_directories(d / "build");
+    std::filesystem::create_directories(d / "platforms");
+    const std::string names = R"({"tasks": [{"id": 0, "name": "Idle"}], "isrs": []})";
+    std::ofstream(d / "build" / "os_cfg-names.json") << names;
+    std::ofstream(d / "platforms" / "p.json") << R"({"vecus": [{"name": "lka", "firmware": ")"
+                                              << adas::vp::test::firmware("wfi_idle").string()
+                                              << R"(", "uart": "lka.uart.log", "trace_file": "../build/x_lka.trace.csv",
+      "trace_names": "../build/os_cfg-names.json"}]})";
+    adas::test::ssd_builder b;
+    b.name = "vp_outputs";
+    b.base_step = "0.002";
+    b.component("clock", "clock").component("vp", "vp");
+    b.connect("clock.time", "vp.lane_d_left");
+    const auto ssd = b.write(d);
+    const auto run = [&](const std::string& out, double stop, const std::string& extra = "") {
+        const auto r = run_command(adas::test::cosim() + " run " + ssd.string() + " -q --out " + (d / out).string() +
+                                   " --stop " + std::to_string(stop) + " --param vp.platform=" +
+                                   (d / "platforms" / "p.json").string() + extra);
+        EXPECT_EQ(r.exit_code, 0) << r.output;
+    };
+    const auto simulated = [&](const std::string& out) {
+        std::ifstream f(d / out / "vp_stats.json");
+        return nlohmann::json::parse(f)["simulated_s"].get<double>();
+    };
+    run("a", 0.02);
+    run("b", 0.04, " --param vp.can_trace=" + (d / "explicit.log").string());
+    run("c", 0.02, " --param vp.can_trace=none");
+
+    EXPECT_EQ(files_in(d / "a"), (std::set<std::string>{"results.csv", "summary.json", "can0.log", "vp_stats.json",
+                                                         "x_lka.trace.csv", "x_lka.names.json", "lka.uart.log"}));
+    EXPECT_EQ(lane_frames(d / "a" / "can0.log"), 10u) << "0, 2, .., 18 ms";
+    EXPECT_NEAR(simulated("a"), 0.02, 1e-12) << "run b, into another folder, left run a's files alone";
+    EXPECT_EQ(adas::test::read_text(d / "a" / "x_lka.trace.csv").substr(0, 14), "time_ns,value\n");
+    EXPECT_EQ(adas::test::read_text(d / "a" / "x_lka.names.json"), names);
+    EXPECT_EQ(files_in(d / "build"), std::set<std::string>{"os_cfg-names.json"}) << "nothing where the platform points";
+    EXPECT_EQ(files_in(d / "platforms"), std::set<std::string>{"p.json"});
+
+    EXPECT_FALSE(std::filesystem::exists(d / "b" / "can0.log")) << "can_trace wins";
+    EXPECT_EQ(lane_frames(d / "explicit.log"), 20u);
+    EXPECT_NEAR(simulated("b"), 0.04, 1e-12);
+    EXPECT_TRUE(std::filesystem::is_regular_file(d / "b" / "x_lka.trace.csv"));
+    EXPECT_FALSE(std::filesystem::exists(d / "c" / "can0.log")) << "can_trace=none";
+    EXPECT_TRUE(std::filesystem::is_regular_file(d / "c" / "vp_stats.json"));
+}
+
+// Files of the platform that would meet in the run's folder under one name are an error naming both.
+TEST(VpFmu, TwoOutputsOfOneNameInTheRunFolderAreAnError)
+{
+    adas::test_support::temp_dir d;
+    const auto fw = adas::vp::test::firmware("wfi_idle").string();
+    std::ofstream(d / "p.json") << R"({"vecus": [
+  {"name": "lka", "firmware": ")" << fw << R"(", "uart": "none", "trace_file": "lka/ecu.trace.csv"},
+  {"name": "atc", "firmware": ")" << fw << R"(", "uart": "none", "trace_file": "atc/ecu.trace.csv"}]})";
+    adas::test::ssd_builder b;
+    b.stop = 0.01;
+    b.base_step = "0.002";
+    b.component("vp", "vp");
+    const auto r = run_command(adas::test::cosim() + " run " + b.write(d).string() + " -q --out " +
+                               (d / "out").string() + " --param vp.platform=" + (d / "p.json").string());
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("vECU atc's trace_file and vECU lka's trace_file would both be " +
+                            (d / "out" / "ecu.trace.csv").string() + " in the run's folder"),
+              std::string::npos) << r.output;
 }
 
 namespace {

@@ -1,7 +1,8 @@
 // adas-vp-tool: the virtual platform as a FIP tool (build/fmus/vp.fmu through the generic adapter,
 // docs/vp-residual-bus.md). Its FMI variables are the signals of a DBC: the ones the residual-bus node RBS sends
 // are inputs, the others outputs. fmi2DoStep(t, h) packs the inputs of t into the frames due at t and runs the
-// platform to t + h; the residual-bus node and the CAN bus exchange at every quantum boundary.
+// platform to t + h; the residual-bus node and the CAN bus exchange at every quantum boundary. Under adas-cosim run
+// ($ADAS_OUT_DIR) its outputs (task and CAN traces, vp_stats.json) go into the run's folder.
 //
 //   adas-vp-tool --dbc adas.dbc --fip ENDPOINT       what vp.fmu runs
 //   adas-vp-tool --variables adas.dbc [-o vp.json]   the FMU's variable list (fip-package input), built from the DBC
@@ -12,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -112,9 +114,12 @@ json variable_list(const vp::dbc::database& db)
                     {"description", "the platform's CAN bus the residual bus joins; empty: the first (a platform "
                                     "without CAN gets a private can0 at 500 kbit/s)"}});
     vars.push_back(json{{"name", "stats_file"}, {"type", "String"}, {"causality", "parameter"}, {"start", p.stats_file},
-                    {"description", "write run statistics as JSON here at terminate; empty: none"}});
+                    {"description", "write run statistics as JSON here at terminate; empty: vp_stats.json in the run's "
+                                    "folder (adas-cosim run --out), none without one"}});
     vars.push_back(json{{"name", "can_trace"}, {"type", "String"}, {"causality", "parameter"}, {"start", p.can_trace},
-                    {"description", "write the residual bus's frames in candump log format here; empty: none"}});
+                    {"description", "write the residual bus's frames in candump log format here; empty: the platform "
+                                    "file's trace, else <bus>.log in the run's folder (adas-cosim run --out); none: "
+                                    "no trace"}});
     vars.push_back(json{{"name", "load_period"}, {"type", "Real"}, {"causality", "parameter"}, {"start", p.load_period},
                     {"unit", "s"},
                     {"description", "wall seconds over which ecuN_mips and ecuN_idle are measured; 0 never (adas-cosim "
@@ -173,6 +178,41 @@ fs::path resolve_input(const std::string& name, const fs::path& resources, const
         tried += ", " + next.string() + " next to the scenario " + scenario;
     }
     throw error(std::string(what) + " '" + name + "' not found (tried " + tried + ")");
+}
+
+/// The run's output folder: $ADAS_OUT_DIR, which `adas-cosim run` sets to its --out for every tool; empty when the
+/// tool runs without it (then the platform file's paths hold as written).
+fs::path run_folder()
+{
+    const char* dir = std::getenv("ADAS_OUT_DIR");
+    return dir && *dir ? fs::path(dir) : fs::path();
+}
+
+/// Moves the platform's output files (UART files, task traces, CAN traces) into the run's folder `dir` under their
+/// own file names, so that runs into different folders (a sweep's) never share a file; the bus `rbs_bus` (the
+/// residual bus's) gets `<bus>.log` there when the platform file gives it no trace. Two files that would meet in
+/// `dir` are an error.
+void into_run_folder(vp::platform_config& cfg, const fs::path& dir, const std::string& rbs_bus)
+{
+    std::map<fs::path, std::string> taken{{"vp_stats.json", "the statistics (stats_file)"}};
+    const auto move = [&](fs::path& file, const std::string& what) {
+        if (file.empty()) return;
+        const auto [it, fresh] = taken.emplace(file.filename(), what);
+        if (!fresh)
+            throw error(cfg.source.string() + ": " + what + " and " + it->second + " would both be " +
+                        (dir / file.filename()).string() + " in the run's folder: give them different file names");
+        file = dir / file.filename();
+    };
+    for (auto& v : cfg.vecus) {
+        move(v.uart.file, "vECU " + v.name + "'s UART file");
+        move(v.trace_file, "vECU " + v.name + "'s trace_file");
+        if (!v.trace_file.empty())
+            taken.emplace(vp::trace_names_beside(v.trace_file).filename(), "vECU " + v.name + "'s trace names");
+    }
+    for (auto& b : cfg.can) {
+        if (b.name == rbs_bus && b.trace.empty()) b.trace = b.name + ".log";
+        move(b.trace, "CAN bus " + b.name + "'s trace");
+    }
 }
 
 const char* state_name(vp::vecu_state s)
@@ -248,6 +288,20 @@ public:
         if (p_.threads > 0) cfg.threads = static_cast<unsigned>(p_.threads);
         if (!p_.strategy.empty()) cfg.strategy = p_.strategy;
         for (auto& v : cfg.vecus) v.uart.console = false; // stdout is the tool's log file; UART files stay
+        // The residual bus's CAN bus, found in the file (find_bus below reports a wrong name).
+        vp::can_bus_config* rbs_bus = nullptr;
+        for (auto& b : cfg.can)
+            if (p_.can_bus.empty() ? &b == &cfg.can.front() : b.name == p_.can_bus) rbs_bus = &b;
+        const fs::path folder = run_folder();
+        if (!folder.empty()) into_run_folder(cfg, folder, rbs_bus ? rbs_bus->name : "");
+        // can_trace: a file wins over the platform's and the run folder's trace; "none" turns it off.
+        fs::path trace = rbs_bus ? rbs_bus->trace : (folder.empty() ? fs::path() : folder / "can0.log");
+        if (p_.can_trace == "none") trace.clear();
+        else if (!p_.can_trace.empty()) trace = p_.can_trace;
+        if (rbs_bus) rbs_bus->trace = trace;
+        stats_path_ = !p_.stats_file.empty() ? fs::path(p_.stats_file)
+                      : folder.empty()          ? fs::path()
+                                                : folder / "vp_stats.json";
 
         vp::dbc::database db = declared_db_;
         fs::path dbc_used = dbc_file_;
@@ -276,9 +330,9 @@ public:
         } else { // no CAN in the platform: the residual bus talks to nobody, but its frames are still traced
             own_bus_ = std::make_unique<vp::can_bus>("can0", 500'000);
             bus_ = own_bus_.get();
+            if (!trace.empty()) own_bus_->trace_to(trace);
         }
         bus_->attach(*rbs_);
-        if (!p_.can_trace.empty()) bus_->trace_to(p_.can_trace);
         // The platform exchanges its buses before the boundary hooks (platform.h): the residual bus follows.
         platform_->on_quantum_boundary([this](sim_time b) {
             if (own_bus_) own_bus_->exchange(b);
@@ -295,6 +349,7 @@ public:
                            std::to_string(to_seconds(cfg.quantum) * 1e6) + " us, " + platform_->strategy().name() + ", " +
                            std::to_string(platform_->strategy().threads()) + " thread(s); residual bus on " + bus_->name() +
                            ", DBC " + dbc_used.string();
+        if (!folder.empty()) what += "; outputs into " + folder.string();
         log_info(what);
     }
 
@@ -337,9 +392,9 @@ public:
                  std::to_string(c["rbs"]["frames_sent"].get<std::uint64_t>()) + " received " +
                  std::to_string(c["rbs"]["frames_received"].get<std::uint64_t>()) + " overruns " +
                  std::to_string(c["rbs"]["overruns"].get<std::uint64_t>()));
-        if (!p_.stats_file.empty()) {
-            std::ofstream f(p_.stats_file);
-            if (!f) throw error("cannot write the stats_file " + p_.stats_file);
+        if (!stats_path_.empty()) {
+            std::ofstream f(stats_path_);
+            if (!f) throw error("cannot write the stats_file " + stats_path_.string());
             f << stats.dump(2) << "\n";
         }
     }
@@ -430,6 +485,7 @@ private:
     std::vector<std::size_t> index_; // per signal, its endpoint in rbs_
     parameters p_;
     fs::path resources_;
+    fs::path stats_path_; // stats_file, else vp_stats.json in the run's folder, else none
     sim_time start_{};
     sim_time step_end_{};
     bool stopped_reported_ = false;
