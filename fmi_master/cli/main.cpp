@@ -118,6 +118,11 @@ int run_command(run_args& a)
     // Every tool writes its outputs into the run's folder (vp.fmu: task and CAN traces, vp_stats.json), so runs
     // into different folders never share a file (docs/master.md "Outputs").
     ::setenv("ADAS_OUT_DIR", fs::absolute(out).lexically_normal().c_str(), 1);
+    // Without --replay / --record-drive a driver's drive is recorded into <out>/drive.log; --param still wins.
+    if (a.replay.empty() && a.record_drive.empty()) {
+        const auto rec = adas::master::default_drive_recording(system, a.params, out / "drive.log");
+        opt.parameters.insert(opt.parameters.begin(), rec.begin(), rec.end());
+    }
 
     adas::master::execution ex(system, opt);
     adas::master::csv_recorder csv(out / "results.csv", a.decimation);

@@ -336,6 +336,38 @@ TEST(DriverFmu, ReplayNeedsExactlyOneDriverComponent)
     EXPECT_NE(r.output.find("--replay and --record-drive exclude each other"), std::string::npos) << r.output;
 }
 
+// A plain run records its drive into its folder (docs/master.md "Outputs"), so every run can be replayed; a mode
+// or log the user chose is left alone.
+TEST(DriverFmu, APlainRunRecordsTheDriveIntoItsFolder)
+{
+    temp_dir dir;
+    auto r = run(driver_only(dir), dir, "plain", "");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const auto log = slurp(dir / "plain" / "drive.log");
+    ASSERT_FALSE(log.empty());
+    EXPECT_EQ(lines(log).at(0), "# adas-drive-log 1");
+    EXPECT_NE(log.find("# scenario driver_only"), std::string::npos) << log;
+    r = run(driver_only(dir), dir, "rep", "--replay " + (dir / "plain" / "drive.log").string());
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_EQ(slurp(dir / "rep" / "results.csv"), slurp(dir / "plain" / "results.csv"));
+    EXPECT_FALSE(std::filesystem::exists(dir / "rep" / "drive.log")) << "a replay writes no log";
+
+    r = run(driver_only(dir), dir, "model", "--param driver.mode=model");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_FALSE(std::filesystem::exists(dir / "model" / "drive.log")) << "--param driver.mode=model: no recording";
+    r = run(driver_only(dir), dir, "own", "--param driver.drive_log=" + (dir / "own.log").string());
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_FALSE(std::filesystem::exists(dir / "own" / "drive.log"));
+    r = run(driver_only(dir), dir, "rec", "--record-drive " + (dir / "rec.log").string());
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_FALSE(std::filesystem::exists(dir / "rec" / "drive.log"));
+    EXPECT_EQ(slurp(dir / "rec.log"), log) << "the same drive, recorded where it was asked for";
+    // Two drivers: which one is "the" drive is the user's choice, so none is recorded, and the run is no error.
+    r = run(driver_only(dir, 0.0, 2), dir, "two", "");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_FALSE(std::filesystem::exists(dir / "two" / "drive.log"));
+}
+
 TEST(DriverFmu, RecordWithoutALogAndABadManoeuvreFileAreErrors)
 {
     temp_dir dir;
