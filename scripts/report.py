@@ -4,9 +4,10 @@ gear and gear command, clutch, and the OSEK task timeline of every vECU, as PNGs
 
   scripts/report.py RESULTS_DIR [RESULTS_DIR...] [--out DIR] [--label NAME...]
 
-A results directory is what `adas-cosim run --out DIR` (or scripts/demo.sh) writes: results.csv and summary.json,
+A results directory is what `adas-cosim run --out DIR` writes: results.csv and summary.json,
 and for virtual-platform runs vp_stats.json and per vECU <ecu>.trace.csv with <ecu>.names.json (oil-gen's
-os_cfg-names.json) and <ecu>.tasks.json (scripts/task_trace.py --json). Signals are found by variable name whatever
+os_cfg-names.json); each trace's timing report (scripts/task_trace.py's JSON and table: <ecu>.tasks.json,
+<ecu>.tasks.txt) is written beside it unless it is newer than the trace. Signals are found by variable name whatever
 the component (vp.steer_adas or adas.steer_adas); a signal no run has is skipped with a notice. Several directories
 are overlaid in each figure, labelled by --label (default: the directory names). Output: the first directory with
 one run, else <parent of the first>/<label>_vs_<label>...; plot.png there is the overview of the main signals.
@@ -209,6 +210,7 @@ class Trace:
 
     def __init__(self, run, path):
         self.run = run
+        self.path = path
         self.ecu = path.name[: -len(".trace.csv")]
         try:
             self.records = task_trace.read_trace(path)
@@ -230,6 +232,22 @@ class Trace:
             except ValueError:
                 pass
         return task_trace.analyse(self.records, self.task_names, self.isr_names)
+
+    def write_timing(self):
+        """The run's timing report beside the trace, as scripts/task_trace.py writes it: <ecu>.tasks.json (--json)
+        and <ecu>.tasks.txt (its table). Kept when newer than the trace; a directory it cannot write is noted."""
+        js, txt = (self.run.path / (self.ecu + ext) for ext in (".tasks.json", ".tasks.txt"))
+        trace_time = self.path.stat().st_mtime
+        if all(f.is_file() and f.stat().st_mtime >= trace_time for f in (js, txt)):
+            return
+        rep = task_trace.analyse(self.records, self.task_names, self.isr_names)
+        try:
+            js.write_text(json.dumps(rep, indent=2) + "\n")
+            with open(txt, "w") as out:
+                task_trace.print_table(rep, out)
+        except OSError as e:
+            notice(f"{self.run.label}: cannot write the timing report of {self.path.name} ({e}); "
+                   "report.md has its table")
 
 
 def plot_tasks(traces, out_dir, start_s, span_ms, zoom_us):
@@ -425,6 +443,7 @@ def main(argv=None):
             for p in r.traces:
                 t = Trace(r, p)
                 if t.records:
+                    t.write_timing()
                     traces.append(t)
                 else:
                     notice(f"{r.label}: {p.name} is empty; no task timeline for {t.ecu}")

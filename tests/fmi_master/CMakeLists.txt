@@ -27,6 +27,7 @@ adas_master_test(test_system_structure test_system_structure.cpp)
 if(TARGET vp_fmu AND TARGET traffic_fmu AND TARGET vehicle_fmu AND TARGET adas_fmu)
   adas_master_test(test_report test_report.cpp)
   target_compile_definitions(test_report PRIVATE ADAS_TEST_FIRMWARE_DIR="${ADAS_FIRMWARE_DIR}")
+  target_link_libraries(test_report PRIVATE nlohmann_json::nlohmann_json)
   add_dependencies(test_report adas-cosim adas_fmu driver_fmu traffic_fmu vehicle_fmu vp_fmu fw_sc_scd_ecu1 fw_sc_scd_ecu2)
 endif()
 # The overview plot's state panels (tls_state, lka_mode) carry the states' names: Debian's python3 + matplotlib.

@@ -10,6 +10,8 @@
 #include <map>
 #include <regex>
 
+#include <nlohmann/json.hpp>
+
 #include "../support/process.h"
 #include "../support/results_csv.h"
 #include "../support/temp_dir.h"
@@ -62,32 +64,35 @@ std::vector<std::string> table_row(const std::string& md, const std::string& hea
 
 std::string report_cmd(const std::string& args) { return adas::test::cosim() + " report " + args; }
 
-/// 3 s of the country drive into its own directory: "country_scd" (vp.fmu, the vECUs' task traces and their names
-/// next to results.csv, as scripts/demo.sh leaves them) or "country_adas" (MiL). Made on first use in this test
-/// process (ctest runs every test in its own), so each test pays only for the runs it reads.
+/// Where country_run's platform file points its task traces: the stand-in for the build tree, which a run must
+/// leave alone (its outputs go into its --out).
+fs::path platform_dir(const temp_dir& dir) { return dir.path() / "build"; }
+
+/// 3 s of the country drive into its own directory by a plain `adas-cosim run` (no output options): "country_scd"
+/// (vp.fmu with the SCD platform file, its task traces pointed at platform_dir) or "country_adas" (MiL). Made on
+/// first use in this test process (ctest runs every test in its own), so each test pays only for the runs it reads.
 const fs::path& country_run(const std::string& name)
 {
     static temp_dir dir;
     static std::map<std::string, fs::path> runs;
     if (auto it = runs.find(name); it != runs.end()) return it->second;
     const auto out = dir.path() / name;
-    fs::create_directories(out);
     std::string extra;
-    if (name == "country_scd")
-        extra = " --param vp.platform=" +
-                adas::test::platform_for_build("scd", out, ADAS_TEST_SOURCE_DIR, ADAS_TEST_FIRMWARE_DIR).string() +
-                " --param vp.stats_file=" + (out / "vp_stats.json").string();
+    if (name == "country_scd") {
+        fs::create_directories(platform_dir(dir));
+        const auto platform =
+            adas::test::platform_for_build("scd", platform_dir(dir), ADAS_TEST_SOURCE_DIR, ADAS_TEST_FIRMWARE_DIR);
+        extra = " --param vp.platform=" + platform.string();
+    }
     const auto ssd = adas::test::scenario_for_build(fs::path(ADAS_TEST_SOURCE_DIR) / "scenarios" / (name + ".ssd"),
                                                     dir.path(), ADAS_TEST_FMU_DIR);
     const auto r = run_command(adas::test::cosim() + " run " + ssd.string() + " --stop 3 -q --out " + out.string() + extra);
     EXPECT_EQ(r.exit_code, 0) << r.output;
-    if (name == "country_scd")
-        for (const std::string ecu : {"scd_ecu1", "scd_ecu2"}) {
-            std::error_code ec;
-            fs::copy_file(fs::path(ADAS_TEST_FIRMWARE_DIR) / "osek" / ("sc_" + ecu) / "os_cfg-names.json",
-                          out / (ecu + ".names.json"), ec);
-            EXPECT_FALSE(ec) << ecu << ": " << ec.message();
-        }
+    if (name == "country_scd") {
+        // What scripts/demo.sh used to add by hand is the run's own: nothing went where the platform file points.
+        for (const auto& e : fs::directory_iterator(platform_dir(dir)))
+            EXPECT_EQ(e.path().filename(), "scd_platform.json") << "written outside --out: " << e.path();
+    }
     return runs[name] = out;
 }
 
@@ -139,6 +144,34 @@ TEST(Report, OneRunGivesThePaperFiguresAndItsNumbers)
     if (min_gap < 0) EXPECT_EQ(gap_cells[0], "-");
     else EXPECT_NEAR(std::stod(gap_cells[0]), min_gap, 0.005 * min_gap + 0.006); // 3 significant digits
     EXPECT_EQ(table_row(md, "ego: collisions").size(), 1u) << md;
+}
+
+// `run` + `report` is the demo (scripts/demo.sh adds nothing): the run leaves the CAN trace, the VP statistics, the
+// drive log and the task traces with their names in its folder; the report adds each trace's timing report.
+TEST(Report, APlainRunAndTheReportLeaveWhatTheDemoShows)
+{
+    const auto& scd = country_run("country_scd");
+    for (const char* f : {"can0.log", "vp_stats.json", "drive.log", "scd_ecu1.trace.csv", "scd_ecu2.trace.csv",
+                          "scd_ecu1.names.json", "scd_ecu2.names.json"})
+        EXPECT_GT(fs::file_size(scd / f), 0u) << f;
+    EXPECT_EQ(adas::test::read_text(scd / "scd_ecu1.names.json"),
+              adas::test::read_text(fs::path(ADAS_TEST_FIRMWARE_DIR) / "osek" / "sc_scd_ecu1" / "os_cfg-names.json"));
+
+    const auto r = run_command(report_cmd(scd.string()));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    for (const auto& [ecu, task] : {std::pair{"scd_ecu1", "ATC"}, std::pair{"scd_ecu2", "LKA"}}) {
+        std::ifstream in(scd / (std::string(ecu) + ".tasks.json"));
+        ASSERT_TRUE(in) << ecu;
+        const auto js = nlohmann::json::parse(in);
+        const std::string name = task;
+        const auto it = std::find_if(js["tasks"].begin(), js["tasks"].end(),
+                                     [&name](const auto& t) { return t["name"] == name; });
+        ASSERT_NE(it, js["tasks"].end()) << ecu << ": " << js.dump();
+        EXPECT_GT((*it)["jobs"].get<int>(), 1400) << ecu << ": every 2 ms for 3 s";
+        const auto txt = adas::test::read_text(scd / (std::string(ecu) + ".tasks.txt"));
+        EXPECT_NE(txt.find(std::string("\n") + task + " "), std::string::npos) << txt;
+        EXPECT_NE(txt.find("idle"), std::string::npos) << txt;
+    }
 }
 
 TEST(Report, TwoRunsAreOverlaidWithTheirLabels)
