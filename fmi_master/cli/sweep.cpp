@@ -275,7 +275,6 @@ std::vector<run_plan> plan_runs(const sweep_args& a, const fs::path& scenario, c
 {
     scenario_set set;
     const auto axes = build_axes(a, scenario, set);
-    const bool vp = set.all_have("vp");
     const auto exe = self_executable();
     std::vector<run_plan> runs;
     std::vector<std::size_t> at(axes.size(), 0);
@@ -298,8 +297,6 @@ std::vector<run_plan> plan_runs(const sweep_args& a, const fs::path& scenario, c
             throw error("two runs would both be named " + r.name + " (values that differ only in characters a directory "
                         "name cannot have); make the values distinct");
         r.dir = out / r.name;
-        // A virtual platform's statistics (MIPS, CAN load) into the run's own directory; an explicit --param wins.
-        if (vp) params.insert(params.begin(), "vp.stats_file=" + (r.dir / "vp_stats.json").string());
         r.argv = {exe.string(), "run", r.scenario.string(), "--out", r.dir.string(), "-q"};
         if (!a.stop.empty()) r.argv.insert(r.argv.end(), {"--stop", a.stop});
         if (!a.step.empty()) r.argv.insert(r.argv.end(), {"--step", a.step});

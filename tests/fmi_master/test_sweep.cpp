@@ -224,8 +224,36 @@ TEST(Sweep, ShortcutsSetTheirParametersOnTheSiblingScenarios)
     for (const auto& s : std::vector<std::string>{"city_sca-seed1-rain-q100us", "city_scd-seed3-rain-q1ms",
                           "/scenarios/city_sca.ssd --out", "--param traffic.seed=3 --param driver.seed=3", "vehicle.precipitation=10",
                           "vehicle.surface_friction=1", "vp.quantum=0.0001\n", "vp.quantum=0.001\n",
-                          "--param vp.stats_file=" + (out / "city_scd-seed2-rain-q1ms" / "vp_stats.json").string() + " "})
+                          "--out " + (out / "city_scd-seed2-rain-q1ms").string() + " "})
         EXPECT_NE(r.output.find(s), std::string::npos) << s << "\n" << r.output;
+    // Each run's VP outputs (vp_stats.json, traces) go into its --out by themselves (docs/master.md "Outputs").
+    EXPECT_EQ(r.output.find("vp.stats_file"), std::string::npos) << r.output;
+}
+
+// Runs of one platform file at the same time (-j 2) keep their own VP outputs: each run directory has its vECU's
+// task trace, CAN trace and vp_stats.json (of its own quantum), and nothing goes where the platform file points.
+TEST(Sweep, ParallelVpRunsKeepTheirOwnOutputs)
+{
+    temp_dir d;
+    std::ofstream(d / "p.json") << R"({"vecus": [{"name": "idle", "firmware": ")" << ADAS_TEST_FIRMWARE_DIR
+                                << R"(/wfi_idle.elf", "uart": "none", "trace_file": "build/idle.trace.csv"}]})";
+    ssd_builder b;
+    b.name = "vp_sweep";
+    b.stop = 0.02;
+    b.base_step = "0.002";
+    b.component("clock", "clock").component("vp", "vp");
+    b.connect("clock.time", "vp.lane_d_left");
+    const auto out = d / "out";
+    const auto r = run_command(cosim() + " sweep " + b.write(d, "vp_sweep.ssd").string() + " --quantum 1ms,2ms -j 2" +
+                               " --param vp.platform=" + (d / "p.json").string() + " --out " + out.string());
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_EQ(run_dirs(out), (std::vector<std::string>{"vp_sweep-q1ms", "vp_sweep-q2ms"}));
+    for (const auto& [run, quantum] : {std::pair{"vp_sweep-q1ms", 0.001}, std::pair{"vp_sweep-q2ms", 0.002}}) {
+        EXPECT_NEAR(read_json(out / run / "vp_stats.json")["quantum_s"].get<double>(), quantum, 1e-12) << run;
+        EXPECT_GT(fs::file_size(out / run / "can0.log"), 0u) << run;
+        EXPECT_EQ(adas::test::read_text(out / run / "idle.trace.csv").substr(0, 14), "time_ns,value\n") << run;
+    }
+    EXPECT_FALSE(fs::exists(d / "build")) << "the platform file's trace path was used";
 }
 
 TEST(Sweep, ScNamesTheModelInTheLoopAndTheScLetters)
