@@ -39,8 +39,8 @@ if [ "$build" = 1 ]; then
     fw_sc_scd_ecu1 fw_sc_scd_ecu2 sumo_nets
 fi
 mkdir -p "$out"
-build/bin/adas-cosim run scenarios/city_stress_scd.ssd --out "$out" --record-drive "$out/drive.log" \
-  --param "vp.can_trace=$out/can0.log" --param "vp.stats_file=$out/vp_stats.json" "${run_args[@]}"
+# drive.log, can0.log, vp_stats.json and the task traces: a run writes them into its --out (docs/master.md "Outputs").
+build/bin/adas-cosim run scenarios/city_stress_scd.ssd --out "$out" "${run_args[@]}"
 /usr/bin/python3 scripts/drive_metrics.py "$out"
 /usr/bin/python3 scripts/plot_results.py "$out" --columns vehicle.speed traffic.leader_gap traffic.tls_state \
   vehicle.lane_d_left vehicle.lane_d_right vp.steer_adas vehicle.gear traffic.vehicles traffic.mean_speed \
