@@ -272,6 +272,72 @@ TEST(Ego, DrivesOnPastTheEndOfItsRoute)
     EXPECT_EQ(libsumo::Vehicle::getLaneID("ego"), "n4_5-n5_5_0");
     EXPECT_NEAR(libsumo::Vehicle::getPosition("ego").x, ego.in.x, 1e-6);
     EXPECT_EQ(sim.ego_reinsertions(), 0);
+    // past its end the route goes on straight ahead, to the city's edge
+    EXPECT_EQ(sim.ego_route_now(), (std::vector<std::string>{"n3_5-n4_5", "n4_5-n5_5", "n5_5-n6_5", "n6_5-n7_5",
+                                                             "n7_5-n8_5", "n8_5-n9_5", "n9_5-n10_5"}));
+    EXPECT_EQ(libsumo::Vehicle::getRoute("ego"), sim.ego_route_now());
+}
+
+TEST(Route, WhatIsLeftOfItIsMeasuredToTheEndOfItsLastEdge)
+{
+    auto o = options();
+    o.ego_route = {"n3_5-n4_5", "n4_5-n5_5"};
+    traffic_simulation sim(o);
+    straight_ego ego{east_on_row5(10.0)};
+    sim.start(at_seconds(0), ego.in);
+    EXPECT_EQ(sim.outputs().route_left, -1.0); // before the first step SUMO has not placed the ego
+    const double end_x = libsumo::Lane::getShape("n4_5-n5_5_0").value.back().x;
+    for (int k = 0; k < 2500; ++k) { // at 10 m/s to 5 m before the end of n4_5-n5_5, about 340 m
+        sim.step(step20, ego.in);
+        ego.advance(0.02);
+        if (end_x - ego.in.x < 5.0) break;
+        // the junction n4_5 in between is on the route: no jump there
+        ASSERT_NEAR(sim.outputs().route_left, end_x - libsumo::Vehicle::getPosition("ego").x, 0.05) << "step " << k;
+    }
+    EXPECT_LT(sim.outputs().route_left, 6.0);
+    EXPECT_EQ(sim.ego_route_now(), o.ego_route);
+}
+
+TEST(Route, OffItsRouteTheEgoFollowsTheRoadStraightAheadToItsEnd)
+{
+    // the city's route 'ego' turns right at n7_5; an ego going straight on drives to the city's edge n10_5, where
+    // row 5 ends in a T junction: the end of its route is the end of n9_5-n10_5
+    traffic_simulation sim(options());
+    straight_ego ego{{1300.0, 998.4, 0.0, 14.0}}; // on n6_5-n7_5, 100 m before n7_5
+    sim.start(at_seconds(0), ego.in);
+    const std::vector<std::string> planned = sim.ego_route();
+    ASSERT_EQ(planned.back(), "n9_3-n10_3");
+    const double end_x = libsumo::Lane::getShape("n9_5-n10_5_0").value.back().x;
+    double before = 1e9;
+    for (int k = 0; k < 2500 && ego.in.x < end_x - 10.0; ++k) {
+        sim.step(step20, ego.in);
+        ego.advance(0.02);
+        const double left = sim.outputs().route_left;
+        if (ego.in.x < 1380.0) {
+            EXPECT_EQ(sim.ego_route_now(), planned);
+            EXPECT_GT(left, 1000.0); // along the planned route, 2 km to its end at n10_3
+        } else if (ego.in.x > 1420.0) {
+            ASSERT_EQ(sim.ego_route_now(), (std::vector<std::string>{"n6_5-n7_5", "n7_5-n8_5", "n8_5-n9_5",
+                                                                      "n9_5-n10_5"}));
+            ASSERT_NEAR(left, end_x - libsumo::Vehicle::getPosition("ego").x, 0.05) << "at x " << ego.in.x;
+            ASSERT_LT(left, before); // no jump at the junctions n8_5 and n9_5
+        }
+        before = left;
+    }
+    EXPECT_EQ(libsumo::Vehicle::getRoute("ego"), sim.ego_route_now()); // SUMO has it too: leaders, lights ahead
+    EXPECT_LT(sim.outputs().route_left, 11.0);
+}
+
+TEST(Route, StraightContinuationsOfTheNetworks)
+{
+    const auto city = straight_continuations(nets / "city" / "city.net.xml");
+    EXPECT_EQ(city.at("n6_5-n7_5"), "n7_5-n8_5");
+    EXPECT_EQ(city.at("n3_5-n4_5"), "n4_5-n5_5");
+    EXPECT_FALSE(city.count("n9_5-n10_5")); // a T junction at the city's edge: right or left only
+    const auto country = straight_continuations(nets / "country" / "country.net.xml");
+    EXPECT_EQ(country.at("main_e2"), "main_e3"); // through the village crossing
+    EXPECT_EQ(country.at("main_e7"), "main_e8");
+    EXPECT_FALSE(country.count("main_e8"));     // the road ends at 'east'
 }
 
 TEST(Ego, IsAddedAgainWhenSumoNoLongerKnowsIt)

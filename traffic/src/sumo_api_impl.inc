@@ -175,6 +175,11 @@ public:
         select();
         return checked("lane.getMaxSpeed", [&] { return ::SUMO_NS::Lane::getMaxSpeed(lane); });
     }
+    double lane_length(const std::string& lane) override
+    {
+        select();
+        return checked("lane.getLength", [&] { return ::SUMO_NS::Lane::getLength(lane); });
+    }
     std::vector<std::string> route_ids() override
     {
         select();
@@ -251,6 +256,24 @@ public:
             std::vector<next_tls_info> out;
             for (const auto& d : ::SUMO_NS::Vehicle::getNextTLS(id)) out.push_back({d.id, d.tlIndex, d.dist, d.state});
             return out;
+        });
+    }
+    std::vector<std::string> vehicle_route(const std::string& id) override
+    {
+        select();
+        return checked("vehicle.getRoute", [&] { return ::SUMO_NS::Vehicle::getRoute(id); });
+    }
+    void set_route(const std::string& id, const std::vector<std::string>& edges) override
+    {
+        select();
+        checked("vehicle.setRoute", [&] { ::SUMO_NS::Vehicle::setRoute(id, edges); return 0; });
+    }
+    double driving_distance(const std::string& id, const std::string& edge, double pos) override
+    {
+        select();
+        return checked("vehicle.getDrivingDistance", [&] {
+            const double d = ::SUMO_NS::Vehicle::getDrivingDistance(id, edge, pos);
+            return d < 0 ? -1.0 : d; // INVALID_DOUBLE_VALUE: not ahead on the route
         });
     }
     std::string lane_id(const std::string& id) override

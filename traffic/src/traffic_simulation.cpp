@@ -46,6 +46,29 @@ std::string where(double x, double y)
 
 } // namespace
 
+std::unordered_map<std::string, std::string> straight_continuations(const fs::path& net_file)
+{
+    pugi::xml_document doc;
+    if (!doc.load_file(net_file.c_str()))
+        throw adas::error(net_file.string() + ": not a readable SUMO network (rebuild it: ninja sumo_nets)");
+    std::unordered_map<std::string, std::set<std::string>> straight, bends, other;
+    for (const auto& c : doc.child("net").children("connection")) {
+        const std::string from = c.attribute("from").value();
+        if (from.starts_with(":")) continue;
+        const std::string dir = c.attribute("dir").value();
+        const std::string to = c.attribute("to").value();
+        if (dir == "s") straight[from].insert(to);
+        else if (dir == "l" || dir == "r" || dir == "L" || dir == "R") bends[from].insert(to);
+        else other[from].insert(to);
+    }
+    std::unordered_map<std::string, std::string> out;
+    for (const auto& [from, to] : straight)
+        if (to.size() == 1) out.emplace(from, *to.begin());
+    for (const auto& [from, to] : bends)
+        if (!straight.count(from) && to.size() == 1 && !other.count(from)) out.emplace(from, *to.begin());
+    return out;
+}
+
 double sumo_angle_from_yaw(double yaw_rad) noexcept
 {
     double a = 90.0 - yaw_rad * (180.0 / std::numbers::pi);
@@ -189,6 +212,7 @@ void traffic_simulation::define_ego_route(const ego_input& ego0)
         }
     }
     api_->add_route(ego_route_id_, ego_route_);
+    set_route_now(ego_route_);
 }
 
 void traffic_simulation::add_ego()
@@ -273,9 +297,47 @@ void traffic_simulation::readd_ego(const ego_input& now)
     const auto it = std::find(ego_route_.begin(), ego_route_.end(), at.edge);
     if (it != ego_route_.end()) route.assign(it, ego_route_.end());
     else if (at.edge.starts_with(":")) route = ego_route_; // on a junction: the router gets it back on
+    else route = straight_on(std::move(route));
     ego_route_id_ = "adas_ego_route_" + std::to_string(++ego_reinsertions_);
     api_->add_route(ego_route_id_, route);
     add_ego();
+    set_route_now(std::move(route));
+}
+
+void traffic_simulation::set_route_now(std::vector<std::string> route)
+{
+    route_now_ = std::move(route);
+    route_end_pos_ = route_now_.empty() ? 0.0 : api_->lane_length(route_now_.back() + "_0");
+}
+
+std::vector<std::string> traffic_simulation::straight_on(std::vector<std::string> route)
+{
+    if (!straight_) straight_ = straight_continuations(config_.net_file);
+    std::unordered_set<std::string> seen(route.begin(), route.end());
+    // a ring of straight roads ends where it closes
+    for (auto next = straight_->find(route.back()); next != straight_->end() && seen.insert(next->second).second;
+         next = straight_->find(route.back()))
+        route.push_back(next->second);
+    return route;
+}
+
+void traffic_simulation::follow_ego_route()
+{
+    // SUMO replaces the route of a vehicle placed off it (keepRoute 2) by the edge it is on, or by the two edges of
+    // the junction's connection it is on. The ego then drives where its driver steers; the driver model keeps
+    // straight through junctions, so the roads straight ahead are the best guess of where it goes, and where they
+    // end (a dead end, the map's edge) is the end of its route.
+    auto route = api_->vehicle_route(options_.ego_id);
+    if (route == route_now_ || route.empty()) return;
+    auto ahead = straight_on(route);
+    if (ahead.size() > route.size()) api_->set_route(options_.ego_id, ahead);
+    set_route_now(std::move(ahead));
+}
+
+double traffic_simulation::route_left()
+{
+    if (route_now_.empty()) return -1;
+    return api_->driving_distance(options_.ego_id, route_now_.back(), route_end_pos_);
 }
 
 void traffic_simulation::after_sumo_step()
@@ -291,6 +353,7 @@ void traffic_simulation::after_sumo_step()
     if (options_.ego && now.count(options_.ego_id) && !colliding_.count(options_.ego_id)) ++out_.ego_collisions;
     colliding_ = std::move(now);
     if (options_.ego && ego_added_) {
+        const std::string before = ego_lane_;
         try {
             ego_lane_ = api_->lane_id(options_.ego_id);
         } catch (const adas::error&) {
@@ -298,6 +361,8 @@ void traffic_simulation::after_sumo_step()
             ego_added_ = false;
         }
         ego_in_net_ = !ego_lane_.empty();
+        // SUMO changes the route only when the ego is put on another lane
+        if (ego_in_net_ && ego_lane_ != before) follow_ego_route();
     }
 }
 
@@ -393,6 +458,7 @@ void traffic_simulation::read_outputs(const ego_input& ego)
         out_.leader_speed = 0;
         out_.tls_state = 0;
         out_.tls_dist = -1;
+        out_.route_left = -1;
         last_speed_limit_ = speed_limit_at(ego);
         out_.speed_limit = last_speed_limit_;
         return;
@@ -418,6 +484,7 @@ void traffic_simulation::read_outputs(const ego_input& ego)
         out_.tls_state = tls_state_from_signal(tls.front().state);
         out_.tls_dist = tls.front().distance;
     }
+    out_.route_left = route_left();
 }
 
 void traffic_simulation::close() noexcept

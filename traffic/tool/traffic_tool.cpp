@@ -59,6 +59,7 @@ public:
         v.bind("teleports", out_.teleports).output();
         v.bind("mean_speed", out_.mean_speed).output().unit("m/s");
         v.bind("ego_collisions", out_.ego_collisions).output();
+        v.bind("route_left", out_.route_left).output().unit("m");
         v.bind("vehicle_states", vehicle_states_).local().description("background vehicles for the live view");
         v.bind("tls_states", tls_states_).local().description("every traffic light's state for the live view");
     }

@@ -97,6 +97,8 @@ public:
     virtual road_traffic road_traffic_totals() = 0;
     /// lane.getMaxSpeed [m/s].
     virtual double lane_max_speed(const std::string& lane) = 0;
+    /// lane.getLength [m].
+    virtual double lane_length(const std::string& lane) = 0;
     /// route.getIDList.
     virtual std::vector<std::string> route_ids() = 0;
     /// route.getEdges.
@@ -125,6 +127,12 @@ public:
     virtual std::optional<leader_info> leader(const std::string& id, double range) = 0;
     /// vehicle.getNextTLS, nearest first.
     virtual std::vector<next_tls_info> next_tls(const std::string& id) = 0;
+    /// vehicle.getRoute: the edges of its route now (SUMO replaces it when a remote-controlled vehicle leaves it).
+    virtual std::vector<std::string> vehicle_route(const std::string& id) = 0;
+    /// vehicle.setRoute: the first edge must be the one it is on (on a junction: the one it came from).
+    virtual void set_route(const std::string& id, const std::vector<std::string>& edges) = 0;
+    /// vehicle.getDrivingDistance to `pos` on `edge` along its route [m]; negative when not on the route ahead.
+    virtual double driving_distance(const std::string& id, const std::string& edge, double pos) = 0;
     /// vehicle.getLaneID ("" while not on a lane).
     virtual std::string lane_id(const std::string& id) = 0;
     /// vehicle.getPosition.

@@ -73,7 +73,14 @@ struct traffic_outputs {
     std::int32_t teleports = 0;  ///< SUMO teleports since the start (jams resolved by moving a vehicle on)
     double mean_speed = 0;       ///< mean speed of the background vehicles on the roads [m/s]; 0 when there are none
     std::int32_t ego_collisions = 0; ///< collisions the ego was in since the start (part of `collisions`)
+    double route_left = -1;   ///< along the ego's route from its front to the end of the route's last edge [m]; -1
+                              ///< unknown (no ego, off the network)
 };
+
+/// The edge each edge of a network continues straight into: its connection with dir "s" (all its lanes agree in
+/// the networks here), else the one edge its bend leads to when it has no other exit (dir l/r/L/R, no U-turn).
+/// Edges without such a continuation (a dead end, a T junction, the map's edge) are left out.
+std::unordered_map<std::string, std::string> straight_continuations(const std::filesystem::path& net_file);
 
 /// SUMO plus the ego. Not copyable; one per process with the libsumo backend.
 class traffic_simulation {
@@ -114,6 +121,9 @@ public:
     bool ego_in_network() const noexcept { return ego_in_net_; }
     /// The ego's route as given to SUMO.
     const std::vector<std::string>& ego_route() const noexcept { return ego_route_; }
+    /// The ego's route in SUMO now: ego_route() while the ego follows it; after it left it, the roads straight ahead
+    /// from where it left (docs/traffic.md, "The end of the route").
+    const std::vector<std::string>& ego_route_now() const noexcept { return route_now_; }
     /// The SUMO client (for tests and benchmarks: direct queries).
     sumo_api& api() noexcept { return *api_; }
     /// How often the ego had to be added again because SUMO had removed it (end of route, teleport).
@@ -127,6 +137,10 @@ private:
     void place_ego(const ego_input& ego, double dt);
     void after_sumo_step();
     void check_off_network();
+    void follow_ego_route();
+    std::vector<std::string> straight_on(std::vector<std::string> route);
+    void set_route_now(std::vector<std::string> route);
+    double route_left();
     void read_outputs(const ego_input& ego);
     double lane_speed(const std::string& lane);
     double speed_limit_at(const ego_input& ego);
@@ -140,6 +154,9 @@ private:
     traffic_outputs out_;
     std::vector<std::string> ego_route_;
     std::string ego_route_id_;
+    std::vector<std::string> route_now_;      ///< the ego's route in SUMO (ego_route_now)
+    double route_end_pos_ = 0;                ///< the length of its last edge (lane 0) [m]
+    std::optional<std::unordered_map<std::string, std::string>> straight_; ///< straight_continuations, read lazily
     double ego_min_gap_ = 0;
     bool ego_added_ = false;
     bool ego_in_net_ = false;
