@@ -31,6 +31,8 @@ enum real_vr {
     LANE_WIDTH_DEFAULT, REACTION_DELAY, DRIFT_AMPLITUDE, DRIFT_PERIOD, NOISE_STD, NOISE_TIME, SHIFT_UP_RPM,
     SHIFT_DOWN_RPM, MIN_GEAR_TIME, ANGLE_GATE,
     TARGET_SPEED, ACCEL_CMD, LATERAL_ERROR, DISTANCE,
+    // added later, appended so that the value references above stay: an input and a parameter
+    ROUTE_LEFT, ROUTE_END_MARGIN,
     N_REALS
 };
 enum integer_vr {
@@ -39,7 +41,9 @@ enum integer_vr {
     SEED, MAX_GEAR, LKA_MODE_DEFAULT,
     N_INTEGERS
 };
-enum boolean_vr { ROAD_ANGLE_VALID, CLUTCH_RELEASED, AUTO_SHIFT, HEADING_HOLD, STOPPING_FOR_LIGHT, N_BOOLEANS };
+enum boolean_vr {
+    ROAD_ANGLE_VALID, CLUTCH_RELEASED, AUTO_SHIFT, HEADING_HOLD, STOPPING_FOR_LIGHT, STOPPING_FOR_ROUTE_END, N_BOOLEANS
+};
 enum string_vr { MODE, SOURCE, MANOEUVRES, DRIVE_LOG, SCENARIO, N_STRINGS };
 
 enum class causality { parameter, input, output, local };
@@ -47,6 +51,8 @@ enum class causality { parameter, input, output, local };
 /// Which causality each value reference has: what may be set when.
 causality real_causality(unsigned vr)
 {
+    if (vr == ROUTE_LEFT) return causality::input;
+    if (vr == ROUTE_END_MARGIN) return causality::parameter;
     if (vr <= EXT_STEER) return causality::input;
     if (vr <= STEER_DRIVER) return causality::output;
     if (vr <= ANGLE_GATE) return causality::parameter;
@@ -90,7 +96,7 @@ constexpr real_parameter real_parameters[] = {
     {DRIFT_PERIOD, &driver_params::drift_period}, {NOISE_STD, &driver_params::noise_std},
     {NOISE_TIME, &driver_params::noise_time}, {SHIFT_UP_RPM, &driver_params::shift_up_rpm},
     {SHIFT_DOWN_RPM, &driver_params::shift_down_rpm}, {MIN_GEAR_TIME, &driver_params::min_gear_time},
-    {ANGLE_GATE, &driver_params::angle_gate},
+    {ANGLE_GATE, &driver_params::angle_gate}, {ROUTE_END_MARGIN, &driver_params::route_end_margin},
 };
 
 // The co-simulation state machine (FMI 2.0 §4.2.4), as bits so a function lists where it may be called.
@@ -122,6 +128,7 @@ struct instance {
     void reset_values()
     {
         for (unsigned k = 0; k < N_REALS; ++k) r[k] = real_start[k];
+        r[ROUTE_LEFT] = -1; // unknown: no end of the route
         for (unsigned k = 0; k < N_INTEGERS; ++k) i[k] = integer_start[k];
         for (unsigned k = 0; k < N_BOOLEANS; ++k) b[k] = boolean_start[k];
         for (unsigned k = 0; k < N_STRINGS; ++k) s[k] = string_start[k];
@@ -301,6 +308,7 @@ void do_step(instance& c, adas::sim_time t, adas::sim_duration h)
         in.leader_speed = c.r[LEADER_SPEED];
         in.tls_state = c.i[TLS_STATE];
         in.tls_dist = c.r[TLS_DIST];
+        in.route_left = c.r[ROUTE_LEFT];
         in.lane_d_left = c.r[LANE_D_LEFT];
         in.lane_d_right = c.r[LANE_D_RIGHT];
         in.lane_width = c.r[LANE_WIDTH];
@@ -319,6 +327,7 @@ void do_step(instance& c, adas::sim_time t, adas::sim_duration h)
         c.r[LATERAL_ERROR] = d.lateral_error;
         c.r[DISTANCE] = d.distance;
         c.b[STOPPING_FOR_LIGHT] = d.stopping_for_light;
+        c.b[STOPPING_FOR_ROUTE_END] = d.stopping_for_route_end;
         if (c.mode == instance::mode_kind::record) {
             if (!c.writer) {
                 // The header needs the step, known at the first step: the initial row is written with it.

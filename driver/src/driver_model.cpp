@@ -95,6 +95,18 @@ double driver_model::longitudinal(const driver_inputs& in)
             diag_.stopping_for_light = true;
         }
     }
+    diag_.stopping_for_route_end = false;
+    if (in.route_left >= 0) {
+        // The end of the route (e.g. the map's edge: beyond it the road leads into a junction the driver cannot
+        // turn in, or nowhere) is a standing obstacle route_end_margin before it, like a red light, but the car
+        // always stops there, harder than comfortably if it must, and stays.
+        const double d = in.route_left - p_.route_end_margin;
+        const double a_end = idm_acceleration(p_, v, v_interact, d + p_.min_gap, 0.0);
+        if (a_end < a) {
+            diag_.stopping_for_route_end = a_end < 0 || (v < 0.3 && a_end < 0.2); // braking, or held there
+            a = a_end;
+        }
+    }
     a = std::max(a, -p_.brake_decel);
     diag_.accel_cmd = a;
     return a;

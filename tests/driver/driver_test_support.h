@@ -2,6 +2,7 @@
 // A plant for the driver model's unit tests: a point mass whose acceleration is what the driver's pedal
 // feed-forward assumes (throttle·throttle_accel − brake·brake_decel, minus a little drag) and a kinematic bicycle on a
 // straight lane along +x with lines at y = ±w/2, measured at the front axle like the vehicle's lane camera.
+#include <algorithm>
 #include <cmath>
 #include <functional>
 
@@ -17,6 +18,7 @@ struct plant {
     double leader_x = -1.0, leader_v = 0.0;      ///< leader's rear bumper (< 0: none); moves at leader_v
     int tls_state = 0;
     double tls_x = -1.0;                          ///< stop line position (< 0: none)
+    double route_end_x = -1.0;                    ///< the end of the route (< 0: unknown)
     double speed_limit = 13.9;
     double drag = 0.05;                           ///< [m/s²] resistance the driver has to make up for
 
@@ -34,6 +36,7 @@ struct plant {
             in.tls_state = tls_state;
             in.tls_dist = tls_x - front;
         }
+        if (route_end_x >= 0) in.route_left = std::max(route_end_x - front, 0.0);
         if (lines_visible) {
             // measuring point P: the front axle (as the vehicle's camera in the presets)
             const double my = y + p.wheelbase * std::sin(yaw);

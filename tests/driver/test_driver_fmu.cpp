@@ -128,6 +128,7 @@ TEST(DriverFmu, ParameterStartsAreTheModelDefaults)
         {"speed_factor", d.speed_factor}, {"default_speed", d.default_speed}, {"time_headway", d.time_headway},
         {"min_gap", d.min_gap}, {"max_accel", d.max_accel}, {"comfort_decel", d.comfort_decel},
         {"accel_exponent", d.accel_exponent}, {"stop_margin", d.stop_margin}, {"throttle_accel", d.throttle_accel},
+        {"route_end_margin", d.route_end_margin},
         {"brake_decel", d.brake_decel}, {"speed_kp", d.speed_kp}, {"wheelbase", d.wheelbase}, {"preview", d.preview},
         {"steer_gain", d.steer_gain}, {"heading_gain", d.heading_gain}, {"max_steer", d.max_steer},
         {"lane_width_default", d.lane_width}, {"reaction_delay", d.reaction_delay},

@@ -97,6 +97,51 @@ TEST(DriverModel, PassesALightThatTurnsRedTooLateToStop)
     EXPECT_EQ(s.brake, 0.0);
 }
 
+TEST(DriverModel, StopsComfortablyBeforeTheEndOfItsRouteAndStaysThere)
+{
+    driver_model m(perfect());
+    plant w;
+    w.v = 13.9; // 50 km/h, 300 m before the end
+    w.route_end_x = 300.0;
+    double v_before = w.v, max_decel = 0.0, closest = 1e9;
+    bool flagged = false;
+    run(m, w, 120.0, 0.01, [&](const drive_sample&, const plant& pl) {
+        if (pl.v > 0.5) max_decel = std::max(max_decel, (v_before - pl.v) / 0.01); // not the hold's last step
+        v_before = pl.v;
+        closest = std::min(closest, pl.route_end_x - (pl.x + m.params().wheelbase + 1.0));
+        flagged = flagged || m.diagnostics().stopping_for_route_end;
+    });
+    const double front = w.x + m.params().wheelbase + 1.0;
+    EXPECT_LT(w.v, 0.05);
+    EXPECT_NEAR(w.route_end_x - front, m.params().route_end_margin, 1.0); // about route_end_margin before it
+    EXPECT_GT(closest, m.params().route_end_margin - 1.0);                 // never closer on the way
+    EXPECT_LT(max_decel, m.params().comfort_decel); // in time, below b (1.64 m/s² measured), not at the last moment
+    EXPECT_TRUE(flagged);
+    EXPECT_TRUE(m.diagnostics().stopping_for_route_end); // held there after 100 s of standing
+}
+
+TEST(DriverModel, BrakesHardWhenTheEndOfTheRouteAppearsClose)
+{
+    // e.g. the ego left its route and the road straight ahead ends at the next junction: it stops, however hard
+    driver_model m(perfect());
+    plant w;
+    w.v = 13.9;
+    w.route_end_x = m.params().wheelbase + 1.0 + 40.0; // 40 m ahead: 2.4 m/s² would do
+    run(m, w, 30.0);
+    EXPECT_LT(w.v, 0.05);
+    EXPECT_LT(w.x + m.params().wheelbase + 1.0, w.route_end_x);
+}
+
+TEST(DriverModel, AnUnknownRouteEndIsIgnored)
+{
+    driver_model m(perfect());
+    plant w;
+    w.v = 13.9;
+    run(m, w, 30.0); // route_left -1: drives on at the limit
+    EXPECT_NEAR(w.v, 13.9, 0.3);
+    EXPECT_FALSE(m.diagnostics().stopping_for_route_end);
+}
+
 TEST(DriverModel, HoldsTheTargetSpeedFromTheSpeedLimit)
 {
     driver_params p = perfect();

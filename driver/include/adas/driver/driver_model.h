@@ -25,6 +25,7 @@ struct driver_params {
     double comfort_decel = 2.0;     ///< [m/s²] b
     double accel_exponent = 4.0;    ///< δ
     double stop_margin = 1.0;       ///< [m] stop this far before a red light's stop line (added to min_gap)
+    double route_end_margin = 5.0;  ///< [m] stop this far before the end of the route
     double throttle_accel = 3.0;    ///< [m/s²] acceleration that full throttle is taken to give (feed-forward)
     double brake_decel = 8.0;       ///< [m/s²] deceleration of full brake (feed-forward)
     double speed_kp = 0.3;          ///< pedal per m/s of error to the internally integrated reference speed
@@ -63,6 +64,7 @@ struct driver_inputs {
     double leader_speed = 0.0;
     int tls_state = 0;              ///< 0 none, 1 green, 2 yellow, 3 red
     double tls_dist = -1.0;         ///< < 0 none
+    double route_left = -1.0;       ///< [m] to the end of the route; < 0 unknown
     double lane_d_left = -1.0;      ///< < 0 line not seen
     double lane_d_right = -1.0;
     double lane_width = -1.0;       ///< < 0 unknown
@@ -82,6 +84,7 @@ struct driver_diagnostics {
     double lateral_error = 0.0;     ///< [m] vehicle left of the lane centre (true, not perceived); 0 unseen
     double distance = 0.0;          ///< [m] travelled
     bool stopping_for_light = false;
+    bool stopping_for_route_end = false; ///< the end of the route is what brakes the car (or holds it there)
 };
 
 /// The intelligent driver model's acceleration for speed v, desired speed v0 (> 0), and a leader at gap s (< 0:
