@@ -6,7 +6,8 @@
  *                 holding the last angle while no line is seen;
  *   throttle/brake  a PI speed controller to target_speed, capped by the speed_limit input when it is > 0 and by a
  *                 simple gap keeper behind a leader (leader_gap >= 0): v ≤ leader_speed + 0.3·(gap − min_gap −
- *                 time_gap·speed);
+ *                 time_gap·speed); and by √(2·b·d) before the end of the route (route_left − route_end_margin = d,
+ *                 b = 1.5 m/s²: a comfortable stop there, held);
  *   gear_cmd      1 from N when it should move, then up at shift_up_rpm and down at shift_down_rpm, only when the
  *                 clutch is released and at least min_gear_time has passed since the last command.
  * All state lives in variables (locals), so FMU state get/set is a copy. */
@@ -20,6 +21,7 @@ enum { /* Real value references */
     START_TIME,
     THROTTLE, BRAKE, STEER_DRIVER,
     INTEGRAL, NEXT_SHIFT_TIME, LATERAL_ERROR,
+    ROUTE_LEFT, ROUTE_END_MARGIN, /* appended later: the value references above stay */
 };
 enum { GEAR, MAX_GEAR, GEAR_CMD };            /* Integer value references */
 enum { CLUTCH_RELEASED, ROAD_ANGLE_VALID };   /* Boolean value references */
@@ -52,6 +54,8 @@ static const fw_variable reals[] = {
     [INTEGRAL] = {.name = "speed_error_integral", .causality = FW_LOCAL},
     [NEXT_SHIFT_TIME] = {.name = "next_shift_time", .causality = FW_LOCAL},
     [LATERAL_ERROR] = {.name = "lateral_error", .causality = FW_OUTPUT},
+    [ROUTE_LEFT] = {.name = "route_left", .causality = FW_INPUT, .real_start = -1},
+    [ROUTE_END_MARGIN] = {.name = "route_end_margin", .causality = FW_PARAMETER, .real_start = 5},
 };
 
 static const fw_variable integers[] = {
@@ -90,6 +94,12 @@ static void drive(fw_values* v, double t, double h)
         const double wanted = v->r[MIN_GAP] + v->r[TIME_GAP] * v->r[SPEED];
         const double follow = v->r[LEADER_SPEED] + 0.3 * (v->r[LEADER_GAP] - wanted);
         if (follow < target) target = follow > 0 ? follow : 0;
+    }
+    if (v->r[ROUTE_LEFT] >= 0) {
+        /* the end of the route: the speed from which 1.5 m/s² stops the car route_end_margin before it */
+        const double d = v->r[ROUTE_LEFT] - v->r[ROUTE_END_MARGIN];
+        const double stop = d > 0.5 ? sqrt(2.0 * 1.5 * d) : 0.0; /* the last half metre: stop */
+        if (stop < target) target = stop;
     }
     const double e = target - v->r[SPEED];
     const double p = v->r[KP] * e;
