@@ -141,7 +141,7 @@ def scenario(net, sc, name=None, variant=None):
     c = [("vehicle", px, "traffic", "ego_x"), ("vehicle", py, "traffic", "ego_y"),
          ("vehicle", "yaw", "traffic", "ego_yaw"), ("vehicle", "speed", "traffic", "ego_speed"),
          ("traffic", "leader_gap", "driver", "leader_gap"), ("traffic", "leader_speed", "driver", "leader_speed"),
-         ("traffic", "speed_limit", "driver", "speed_limit")]
+         ("traffic", "speed_limit", "driver", "speed_limit"), ("traffic", "route_left", "driver", "route_left")]
     if n["tls"]:
         c += [("traffic", "tls_state", "driver", "tls_state"), ("traffic", "tls_dist", "driver", "tls_dist")]
     c += [("vehicle", s, "driver", s) for s in ("speed", "lane_d_left", "lane_d_right", "lane_width",
