@@ -16,6 +16,7 @@ Each row of results.csv stands for the time until the next row. Writes RESULTS_D
 RESULTS_DIR/metrics.md unless --json / --md name other files; prints the markdown.
 
   scripts/drive_metrics.py RESULTS_DIR [--json OUT] [--md OUT] [--traffic traffic] [--vehicle vehicle]
+                           [--route-end-window 20]
 """
 import argparse
 import csv
@@ -117,6 +118,28 @@ def red_light_metrics(tls_dist, tls_state, time, window):
             "red_light_violation_times_s": violations, "yellow_crossings": yellow, "stop_line_window_m": window}
 
 
+def off_road_metrics(on_road, time, dt):
+    runs = intervals([v == 0 for v in on_road], time, dt)
+    return {"off_road_time_s": float(sum(d for _, d in runs)), "off_road_starts_s": [t for t, _ in runs]}
+
+
+def route_end_metrics(route_left, speed, time, window):
+    """The end of the route: the least distance left (-1, unknown, ignored), the distance left in the last row, and
+    whether the run ends with the ego standing (below 0.1 m/s) at most `window` before the end, since when."""
+    seen = [r for r in route_left if r >= 0]
+    at_end = [0 <= r <= window and abs(v) < 0.1 for r, v in zip(route_left, speed)]
+    stopped = bool(at_end) and at_end[-1]
+    since = None
+    if stopped:
+        k = len(at_end) - 1
+        while k > 0 and at_end[k - 1]:
+            k -= 1
+        since = time[k]
+    return {"route_left_min_m": min(seen) if seen else None,
+            "route_left_end_m": route_left[-1] if route_left and route_left[-1] >= 0 else None,
+            "stopped_at_route_end": stopped, "route_end_stop_time_s": since, "route_end_window_m": window}
+
+
 def last(col):
     return col[-1] if col else None
 
@@ -126,7 +149,7 @@ def as_int(v):
 
 
 def metrics(results_dir, traffic="traffic", vehicle="vehicle", gap_threshold=2.0, half_width=0.9,
-            stop_line_window=5.0):
+            stop_line_window=5.0, route_end_window=20.0):
     """The report of one results directory as a dict (what metrics.json holds)."""
     results_dir = pathlib.Path(results_dir)
     csv_path = results_dir / "results.csv"
@@ -134,8 +157,8 @@ def metrics(results_dir, traffic="traffic", vehicle="vehicle", gap_threshold=2.0
         raise SystemExit(f"{csv_path}: not found (give the --out directory of an adas-cosim run)")
     T, V = traffic + ".", vehicle + "."
     names = ["time", T + "leader_gap", T + "tls_state", T + "tls_dist", T + "vehicles", T + "collisions",
-             T + "teleports", T + "mean_speed", T + "ego_collisions", V + "lane_d_left", V + "lane_d_right",
-             V + "speed", V + "x", V + "y"]
+             T + "teleports", T + "mean_speed", T + "ego_collisions", T + "route_left", V + "lane_d_left",
+             V + "lane_d_right", V + "speed", V + "x", V + "y", V + "on_road"]
     c = read_columns(csv_path, names)
     time = c["time"]
     dt = durations(time)
@@ -155,6 +178,10 @@ def metrics(results_dir, traffic="traffic", vehicle="vehicle", gap_threshold=2.0
         total = sum(dt)
         ego["mean_speed_m_s"] = sum(v * d for v, d in zip(sp, dt)) / total if total > 0 else sp[0]
         ego["max_speed_m_s"] = max(sp)
+    if V + "on_road" in c:
+        ego.update(off_road_metrics(c[V + "on_road"], time, dt))
+    if T + "route_left" in c and V + "speed" in c:
+        ego.update(route_end_metrics(c[T + "route_left"], c[V + "speed"], time, route_end_window))
     if V + "x" in c and V + "y" in c:
         xs, ys = c[V + "x"], c[V + "y"]
         ego["distance_m"] = sum(math.hypot(xs[i + 1] - xs[i], ys[i + 1] - ys[i]) for i in range(len(xs) - 1))
@@ -192,6 +219,14 @@ def fmt(v, unit="", digits=2):
     return f"{v}{unit}"
 
 
+def route_end_text(e):
+    if "stopped_at_route_end" not in e:
+        return "–"
+    if not e["stopped_at_route_end"]:
+        return "no"
+    return f"yes, {fmt(e['route_left_end_m'], ' m', 1)} before it since {fmt(e['route_end_stop_time_s'], ' s', 1)}"
+
+
 def markdown(m):
     """metrics.md: two tables, the ego's and the traffic's, and the run's speed."""
     e, t, r = m["ego"], m["traffic"], m.get("run", {})
@@ -213,6 +248,9 @@ def markdown(m):
              + ("" if not e.get("red_light_violation_times_s") else
                 " (at " + ", ".join(fmt(x, " s", 1) for x in e["red_light_violation_times_s"]) + ")") + " |",
              f"| collisions of the ego | {fmt(e.get('collisions'))} |",
+             f"| time off the road | {fmt(e.get('off_road_time_s'), ' s')} |",
+             f"| least distance to the end of the route | {fmt(e.get('route_left_min_m'), ' m')} |",
+             f"| stopped at the end of the route | {route_end_text(e)} |",
              f"| distance driven | {fmt(e.get('distance_m'), ' m', 0)} |",
              f"| mean / max speed | {fmt(e.get('mean_speed_m_s'), ' m/s')} / {fmt(e.get('max_speed_m_s'), ' m/s')} |",
              "", "| traffic | value |", "|---|---|",
@@ -238,9 +276,11 @@ def main(argv=None):
                     help="a lane line nearer than this to the measuring point is a departure [m] (half the car)")
     ap.add_argument("--stop-line-window", type=float, default=5.0,
                     help="tls_dist at most this before it disappears counts as crossing the stop line [m]")
+    ap.add_argument("--route-end-window", type=float, default=20.0,
+                    help="standing at most this before the end of the route counts as stopped at its end [m]")
     args = ap.parse_args(argv)
     m = metrics(args.results_dir, args.traffic, args.vehicle, args.gap_threshold, args.half_width,
-                args.stop_line_window)
+                args.stop_line_window, args.route_end_window)
     d = pathlib.Path(args.results_dir)
     json_path = pathlib.Path(args.json) if args.json else d / "metrics.json"
     md_path = pathlib.Path(args.md) if args.md else d / "metrics.md"

@@ -111,6 +111,8 @@ class DriveMetrics(unittest.TestCase):
         self.assertEqual(e["collisions"], 1)
         self.assertAlmostEqual(e["distance_m"], 200.0)
         self.assertAlmostEqual(e["mean_speed_m_s"], 10.0)
+        self.assertEqual(e["off_road_time_s"], 0.0)
+        self.assertNotIn("stopped_at_route_end", e)         # no traffic.route_left column
 
     def test_the_traffic_metrics_are_exact(self):
         self.run_script()
@@ -158,6 +160,42 @@ class DriveMetrics(unittest.TestCase):
         self.assertNotIn("run", m)
         self.assertEqual(m["ego"]["red_light_violations"], 1)
         self.assertIn("| collisions of the ego | – |", drive_metrics.markdown(m))
+
+    def test_off_the_road_and_the_end_of_the_route(self):
+        # 10 s at 0.1 s: off the road 2.0 .. 2.4 s; route_left unknown at first, 60 m at 1 s, closing at 0.8 m a row to
+        # 4 m at 8 s, then standing there; the run that stops driving at 9.5 s ends 4 m before the end, not standing
+        d = pathlib.Path(self.tmp.name) / "end"
+        d.mkdir()
+
+        def write(rows):
+            with open(d / "results.csv", "w", newline="") as f:
+                w = csv.writer(f)
+                w.writerow(["time", "traffic.route_left", "vehicle.speed", "vehicle.on_road"])
+                w.writerows(rows)
+
+        def row_at(k, moving_to=80):
+            left = -1.0 if k < 10 else max(60.0 - 0.8 * (k - 10), 4.0)
+            speed = 8.0 if k < moving_to else 0.0
+            return [round(0.1 * k, 10), left, speed, "false" if 20 <= k <= 24 else "true"]
+
+        write([row_at(k) for k in range(101)])
+        e = drive_metrics.metrics(d)["ego"]
+        self.assertAlmostEqual(e["off_road_time_s"], 0.5)
+        self.assertEqual(len(e["off_road_starts_s"]), 1)
+        self.assertAlmostEqual(e["off_road_starts_s"][0], 2.0)
+        self.assertAlmostEqual(e["route_left_min_m"], 4.0)   # -1 is not a distance
+        self.assertAlmostEqual(e["route_left_end_m"], 4.0)
+        self.assertTrue(e["stopped_at_route_end"])
+        self.assertAlmostEqual(e["route_end_stop_time_s"], 8.0)
+        self.assertIn("| stopped at the end of the route | yes, 4.0 m before it since 8.0 s |",
+                      drive_metrics.markdown(drive_metrics.metrics(d)))
+        write([row_at(k, moving_to=200) for k in range(101)])  # still rolling at the end
+        e = drive_metrics.metrics(d)["ego"]
+        self.assertFalse(e["stopped_at_route_end"])
+        self.assertIsNone(e["route_end_stop_time_s"])
+        self.assertFalse(drive_metrics.metrics(d, route_end_window=3.0)["ego"]["stopped_at_route_end"])
+        write([row_at(k) for k in range(101)])
+        self.assertFalse(drive_metrics.metrics(d, route_end_window=3.0)["ego"]["stopped_at_route_end"])  # 4 m > 3
 
     def test_a_directory_without_results_is_an_error(self):
         r = subprocess.run([sys.executable, str(SCRIPT), str(pathlib.Path(self.tmp.name) / "nothing")],
