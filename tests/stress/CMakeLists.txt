@@ -16,3 +16,33 @@ if(TARGET adas-cosim AND TARGET traffic_fmu AND TARGET vehicle_fmu AND TARGET dr
                    --stop 8 --scale 0.3)
   set_tests_properties(city_stress_scd_short PROPERTIES LABELS stress TIMEOUT 120)
 endif()
+
+# The end of the route (docs/traffic.md, "The end of the route"): a drive ends standing before the end of its route,
+# whatever --stop says. Short forms in the suite, started a few hundred metres before the end (the city's one off the
+# route, straight on to the T junction n10_5 at the map's edge); the long set runs every stock scenario with a vehicle
+# for 600 s (LABELS long: scripts/test.sh leaves it out unless --long; ctest -L long runs it alone).
+if(TARGET adas-cosim AND TARGET traffic_fmu AND TARGET vehicle_fmu AND TARGET driver_fmu AND TARGET vp_fmu
+   AND TARGET adas_fmu AND TARGET scripted_driver_fmu AND TARGET scripted_ego_fmu)
+  set(route_end ${ADAS_STRESS_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_route_end.py --cosim $<TARGET_FILE:adas-cosim>
+                --fmu-dir ${ADAS_FMU_DIR} --firmware-dir ${ADAS_FIRMWARE_DIR})
+  add_test(NAME route_end_city_short
+           COMMAND ${route_end} --scenario city_adas --stop 40 --route-end
+                   --param vehicle.start_edge=n8_5-n9_5 --param vehicle.start_pos=150)
+  add_test(NAME route_end_country_short
+           COMMAND ${route_end} --scenario country_adas --stop 30 --route-end
+                   --param vehicle.start_edge=main_e8 --param vehicle.start_pos=600)
+  set_tests_properties(route_end_city_short route_end_country_short PROPERTIES LABELS stress TIMEOUT 300)
+  foreach(s city_scd country_scd city_sca city_scb city_scc country_sca country_scb country_scc city_adas
+            country_adas city_driver city_stress_scd vehicle_country vehicle_country_truck)
+    add_test(NAME long_${s} COMMAND ${route_end} --scenario ${s} --stop 600 --route-end)
+    set_tests_properties(long_${s} PROPERTIES LABELS long TIMEOUT 7200)
+  endforeach()
+  foreach(s vehicle_acceleration vehicle_acceleration_truck)
+    add_test(NAME long_${s} COMMAND ${route_end} --scenario ${s} --stop 600 --flat)
+    set_tests_properties(long_${s} PROPERTIES LABELS long TIMEOUT 3600)
+  endforeach()
+  foreach(s traffic_city traffic_country traffic_city_stress)
+    add_test(NAME long_${s} COMMAND ${route_end} --scenario ${s} --stop 600 --vehicle ego)
+    set_tests_properties(long_${s} PROPERTIES LABELS long TIMEOUT 7200)
+  endforeach()
+endif()

@@ -26,7 +26,12 @@ def scenario_for_build(name, fmu_dir, dest_dir):
 
 def scd_platform_for_build(firmware_dir, trace_dir, dest):
     """ecu_apps/sc/scd/platform.json with this build's firmware and its task traces in trace_dir, written to dest."""
-    platform = (ROOT / "ecu_apps" / "sc" / "scd" / "platform.json").read_text()
+    return sc_platform_for_build("scd", firmware_dir, trace_dir, dest)
+
+
+def sc_platform_for_build(sc, firmware_dir, trace_dir, dest):
+    """ecu_apps/sc/<sc>/platform.json with this build's firmware and its task traces in trace_dir, written to dest."""
+    platform = (ROOT / "ecu_apps" / "sc" / sc / "platform.json").read_text()
     platform = platform.replace("../../../build/firmware/", str(firmware_dir).rstrip("/") + "/")
     platform = platform.replace("../../../build/", str(trace_dir) + "/")
     pathlib.Path(dest).write_text(platform)
