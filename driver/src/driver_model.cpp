@@ -95,8 +95,12 @@ double driver_model::longitudinal(const driver_inputs& in)
             diag_.stopping_for_light = true;
         }
     }
-    diag_.stopping_for_route_end = false;
-    if (in.route_left >= 0) {
+    diag_.stopping_for_route_end = route_completed_;
+    if (route_completed_) {
+        // the drive is over: it stays even if route_left drops out for a while (SUMO teleports an ego standing for
+        // its time-to-teleport, and the traffic tool adds it again a step later)
+        a = std::min(a, -std::min(p_.comfort_decel, v));
+    } else if (in.route_left >= 0) {
         // The end of the route (e.g. the map's edge: beyond it the road leads into a junction the driver cannot
         // turn in, or nowhere) is a standing obstacle route_end_margin before it, like a red light, but the car
         // always stops there, harder than comfortably if it must, and stays.
@@ -104,6 +108,7 @@ double driver_model::longitudinal(const driver_inputs& in)
         const double a_end = idm_acceleration(p_, v, v_interact, d + p_.min_gap, 0.0);
         if (a_end < a) {
             diag_.stopping_for_route_end = a_end < 0 || (v < 0.3 && a_end < 0.2); // braking, or held there
+            route_completed_ = v < 0.3 && a_end < 0.2;
             a = a_end;
         }
     }

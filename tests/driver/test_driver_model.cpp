@@ -118,6 +118,13 @@ TEST(DriverModel, StopsComfortablyBeforeTheEndOfItsRouteAndStaysThere)
     EXPECT_LT(max_decel, m.params().comfort_decel); // in time, below b (1.64 m/s² measured), not at the last moment
     EXPECT_TRUE(flagged);
     EXPECT_TRUE(m.diagnostics().stopping_for_route_end); // held there after 100 s of standing
+    // the drive is over: it stays when route_left drops out (an ego SUMO teleported and the tool adds again)
+    const double x_end = w.x;
+    w.route_end_x = -1.0;
+    run(m, w, 30.0);
+    EXPECT_LT(w.v, 0.05);
+    EXPECT_NEAR(w.x, x_end, 0.01);
+    EXPECT_TRUE(m.diagnostics().stopping_for_route_end);
 }
 
 TEST(DriverModel, BrakesHardWhenTheEndOfTheRouteAppearsClose)

@@ -84,7 +84,7 @@ struct driver_diagnostics {
     double lateral_error = 0.0;     ///< [m] vehicle left of the lane centre (true, not perceived); 0 unseen
     double distance = 0.0;          ///< [m] travelled
     bool stopping_for_light = false;
-    bool stopping_for_route_end = false; ///< the end of the route is what brakes the car (or holds it there)
+    bool stopping_for_route_end = false; ///< the end of the route brakes the car, or it has stopped there for good
 };
 
 /// The intelligent driver model's acceleration for speed v, desired speed v0 (> 0), and a leader at gap s (< 0:
@@ -137,6 +137,7 @@ private:
     bool have_gear_cmd_ = false;
     sim_time next_shift_{};
     bool speed_override_ = false, stop_ = false;
+    bool route_completed_ = false; ///< held at the end of the route once: the drive is over
     double override_speed_ = 0.0;
     double pulse_value_ = 0.0;
     sim_time pulse_end_{};
