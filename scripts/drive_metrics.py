@@ -125,14 +125,15 @@ def off_road_metrics(on_road, time, dt):
 
 def route_end_metrics(route_left, speed, time, window):
     """The end of the route: the least distance left (-1, unknown, ignored), the distance left in the last row, and
-    whether the run ends with the ego standing (below 0.1 m/s) at most `window` before the end, since when."""
+    whether the run ends with the ego standing (below 0.1 m/s) at most `window` before the end, since when (rows with
+    the distance unknown do not interrupt the standstill: SUMO teleports an ego that stood 300 s, docs/traffic.md)."""
     seen = [r for r in route_left if r >= 0]
     at_end = [0 <= r <= window and abs(v) < 0.1 for r, v in zip(route_left, speed)]
     stopped = bool(at_end) and at_end[-1]
     since = None
     if stopped:
         k = len(at_end) - 1
-        while k > 0 and at_end[k - 1]:
+        while k > 0 and abs(speed[k - 1]) < 0.1 and (at_end[k - 1] or route_left[k - 1] < 0):
             k -= 1
         since = time[k]
     return {"route_left_min_m": min(seen) if seen else None,

@@ -174,7 +174,7 @@ class DriveMetrics(unittest.TestCase):
                 w.writerows(rows)
 
         def row_at(k, moving_to=80):
-            left = -1.0 if k < 10 else max(60.0 - 0.8 * (k - 10), 4.0)
+            left = -1.0 if k < 10 or k == 90 else max(60.0 - 0.8 * (k - 10), 4.0)  # 9.0 s: a step unknown
             speed = 8.0 if k < moving_to else 0.0
             return [round(0.1 * k, 10), left, speed, "false" if 20 <= k <= 24 else "true"]
 
@@ -186,7 +186,7 @@ class DriveMetrics(unittest.TestCase):
         self.assertAlmostEqual(e["route_left_min_m"], 4.0)   # -1 is not a distance
         self.assertAlmostEqual(e["route_left_end_m"], 4.0)
         self.assertTrue(e["stopped_at_route_end"])
-        self.assertAlmostEqual(e["route_end_stop_time_s"], 8.0)
+        self.assertAlmostEqual(e["route_end_stop_time_s"], 8.0)  # the unknown step at 9 s does not interrupt it
         self.assertIn("| stopped at the end of the route | yes, 4.0 m before it since 8.0 s |",
                       drive_metrics.markdown(drive_metrics.metrics(d)))
         write([row_at(k, moving_to=200) for k in range(101)])  # still rolling at the end
