@@ -41,6 +41,7 @@ std::vector<std::uint64_t> run(backend_kind backend, std::int32_t seed, int step
         trace.push_back(static_cast<std::uint64_t>(out.teleports));
         bits(out.mean_speed);
         trace.push_back(static_cast<std::uint64_t>(out.ego_collisions));
+        bits(out.route_left);
         bits(ego.x());
         bits(ego.speed());
     }
