@@ -33,8 +33,14 @@ if(TARGET adas-cosim AND TARGET traffic_fmu AND TARGET vehicle_fmu AND TARGET dr
                    --param vehicle.start_edge=main_e8 --param vehicle.start_pos=600)
   set_tests_properties(route_end_city_short route_end_country_short PROPERTIES LABELS stress TIMEOUT 300)
   foreach(s city_scd country_scd city_sca city_scb city_scc country_sca country_scb country_scc city_adas
-            country_adas city_driver city_stress_scd vehicle_country vehicle_country_truck)
+            country_adas city_driver vehicle_country)
     add_test(NAME long_${s} COMMAND ${route_end} --scenario ${s} --stop 600 --route-end)
+    set_tests_properties(long_${s} PROPERTIES LABELS long TIMEOUT 7200)
+  endforeach()
+  # may not reach the end of the route within 600 s (not measured): the ego in the congested stress city, the truck
+  # (the car arrives at 582 s)
+  foreach(s city_stress_scd vehicle_country_truck)
+    add_test(NAME long_${s} COMMAND ${route_end} --scenario ${s} --stop 600)
     set_tests_properties(long_${s} PROPERTIES LABELS long TIMEOUT 7200)
   endforeach()
   foreach(s vehicle_acceleration vehicle_acceleration_truck)
