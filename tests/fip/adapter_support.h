@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -180,6 +181,36 @@ inline fmi2ValueReference vr_of(const fmi::fmu_instance& fmu, const std::string&
     const auto* v = fmu.description().find(variable);
     if (!v) throw std::runtime_error("no variable " + variable);
     return v->vr;
+}
+
+/// The mass model through `fmu`: 2 kg, damping 0.25, a sine force, `steps` steps of 1 ms; the positions.
+/// `check` sees the instance once it is made.
+inline std::vector<double> mass_run(std::shared_ptr<const fmi::fmu_package> fmu, fmi::instance_options o, int steps,
+                                    const std::function<void(const fmi::fmu_instance&)>& check = {})
+{
+    fmi::fmu_instance m(std::move(fmu), "mass1", o);
+    if (check) check(m);
+    m.setup_experiment(sim_time{}, std::nullopt);
+    const fmi2ValueReference params[] = {vr_of(m, "mass"), vr_of(m, "damping")};
+    const fmi2Real values[] = {2.0, 0.25};
+    m.set_real(params, values);
+    m.enter_initialization_mode();
+    m.exit_initialization_mode();
+    const fmi2ValueReference force[] = {vr_of(m, "force")}, pos[] = {vr_of(m, "position")};
+    std::vector<double> out;
+    sim_time t{};
+    const sim_duration h = std::chrono::milliseconds(1);
+    for (int k = 0; k < steps; ++k) {
+        const fmi2Real f[] = {std::sin(0.01 * k) * 3.0};
+        m.set_real(force, f);
+        m.do_step(t, h);
+        t += h;
+        fmi2Real x[1];
+        m.get_real(pos, x);
+        out.push_back(x[0]);
+    }
+    m.terminate();
+    return out;
 }
 
 } // namespace adas::test

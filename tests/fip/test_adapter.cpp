@@ -29,29 +29,9 @@ std::vector<double> mass_positions(const std::string& name, bool async, int step
 {
     fmi::instance_options o;
     o.allow_async = async;
-    fmi::fmu_instance m(open_fmu(name), name + "1", o);
-    EXPECT_EQ(m.asynchronous(), async && name != "mass_native");
-    m.setup_experiment(sim_time{}, std::nullopt);
-    const fmi2ValueReference params[] = {test::vr_of(m, "mass"), test::vr_of(m, "damping")};
-    const fmi2Real values[] = {2.0, 0.25};
-    m.set_real(params, values);
-    m.enter_initialization_mode();
-    m.exit_initialization_mode();
-    const fmi2ValueReference force[] = {test::vr_of(m, "force")}, pos[] = {test::vr_of(m, "position")};
-    std::vector<double> out;
-    sim_time t{};
-    const sim_duration h = std::chrono::milliseconds(1);
-    for (int k = 0; k < steps; ++k) {
-        const fmi2Real f[] = {std::sin(0.01 * k) * 3.0};
-        m.set_real(force, f);
-        m.do_step(t, h);
-        t += h;
-        fmi2Real x[1];
-        m.get_real(pos, x);
-        out.push_back(x[0]);
-    }
-    m.terminate();
-    return out;
+    return test::mass_run(open_fmu(name), o, steps, [&](const fmi::fmu_instance& m) {
+        EXPECT_EQ(m.asynchronous(), async && name != "mass_native");
+    });
 }
 
 } // namespace

@@ -201,32 +201,6 @@ TEST(Loopback, ToolListensOnLoopbackUnlessAnAddressIsNamed)
 
 namespace {
 
-/// The mass model through `fmu`: 2 kg, damping 0.25, a sine force, `steps` steps of 1 ms; the positions.
-std::vector<double> mass_run(std::shared_ptr<const fmi::fmu_package> fmu, fmi::instance_options o, int steps)
-{
-    fmi::fmu_instance m(std::move(fmu), "mass1", o);
-    m.setup_experiment(sim_time{}, std::nullopt);
-    const fmi2ValueReference params[] = {test::vr_of(m, "mass"), test::vr_of(m, "damping")};
-    const fmi2Real values[] = {2.0, 0.25};
-    m.set_real(params, values);
-    m.enter_initialization_mode();
-    m.exit_initialization_mode();
-    const fmi2ValueReference force[] = {test::vr_of(m, "force")}, pos[] = {test::vr_of(m, "position")};
-    std::vector<double> out;
-    sim_time t{};
-    const sim_duration h = std::chrono::milliseconds(1);
-    for (int k = 0; k < steps; ++k) {
-        const fmi2Real f[] = {std::sin(0.01 * k) * 3.0};
-        m.set_real(force, f);
-        m.do_step(t, h);
-        t += h;
-        fmi2Real x[1];
-        m.get_real(pos, x);
-        out.push_back(x[0]);
-    }
-    m.terminate();
-    return out;
-}
 
 struct race_result {
     std::vector<double> positions;
@@ -259,7 +233,7 @@ race_result race_impostor(const std::string& name, const std::string& mode)
         o.logging_on = true;
         o.sink = log.sink();
         try {
-            r.positions = mass_run(fmi::fmu_package::open(fmu), o, 200);
+            r.positions = test::mass_run(fmi::fmu_package::open(fmu), o, 200);
         } catch (const std::exception& e) {
             r.error = e.what();
         }
@@ -298,7 +272,7 @@ race_result race_impostor(const std::string& name, const std::string& mode)
 
 std::vector<double> native_positions()
 {
-    return mass_run(test::open_fmu("mass_native"), {}, 200);
+    return test::mass_run(test::open_fmu("mass_native"), {}, 200);
 }
 
 void expect_refused_and_correct(const race_result& r)
