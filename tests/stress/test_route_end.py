@@ -19,13 +19,7 @@ import sys
 import tempfile
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "support"))
-from scenario_build import ROOT, add_build_options, run_cosim, sc_platform_for_build, scenario_for_build  # noqa: E402
-
-
-def check(cond, what, failures):
-    print(("ok    " if cond else "FAIL  ") + what)
-    if not cond:
-        failures.append(what)
+from scenario_build import ROOT, add_build_options, check, run_cosim, sc_platform_for_build, scenario_for_build  # noqa: E402
 
 
 def main():

@@ -45,3 +45,10 @@ def run_cosim(cmd):
     if r.returncode != 0:
         print(" ".join(str(c) for c in cmd), r.stdout, r.stderr, sep="\n")
     return r.returncode == 0
+
+
+def check(cond, what, failures):
+    """Prints "ok" or "FAIL" and what was checked; a failure is added to `failures`."""
+    print(("ok    " if cond else "FAIL  ") + what)
+    if not cond:
+        failures.append(what)
