@@ -677,22 +677,43 @@ TEST(LiveControl, ParsesPauseResumeSpeedAndRejectsTheRest)
     EXPECT_FALSE(c.take_speed());
 }
 
+namespace {
+
+/// clock_into_gain() under a live view with 20 ms frames, paced at `speed`, and one connected viewer.
+struct clock_into_gain_live {
+    clock_into_gain_live(const temp_dir& d, double speed)
+        : sys(ssp::load_system_structure(clock_into_gain(d))), ex(sys, {}),
+          server(options_for(d), [this](const std::string& m) { control.handle(m); }), pacer(speed),
+          view(ex, server, control, pacer, &cancel, frames_every_20ms()), client(server.port())
+    {
+    }
+    static live::live_view_options frames_every_20ms()
+    {
+        live::live_view_options vo;
+        vo.frame_interval = 20ms;
+        return vo;
+    }
+    ssp::system_structure sys;
+    master::execution ex;
+    live::live_control control;
+    live::live_server server;
+    master::realtime_pacer pacer;
+    std::atomic<bool> cancel{false};
+    live::live_view view;
+    ws_client client;
+};
+
+} // namespace
+
 TEST(LiveView, FramesOfARunFollowTheDocumentAndAPauseHoldsSimulatedTime)
 {
     temp_dir d;
-    const auto sys = ssp::load_system_structure(clock_into_gain(d));
-    master::execution ex(sys, {});
-    live::live_control control;
-    live::live_server server(options_for(d), [&](const std::string& m) { control.handle(m); });
-    master::realtime_pacer pacer(1.0);
-    std::atomic<bool> cancel{false};
-    live::live_view_options vo;
-    vo.frame_interval = 20ms;
-    live::live_view view(ex, server, control, pacer, &cancel, vo);
-    ws_client client(server.port());
-    ASSERT_EQ(connected_clients(server), 1u);
+    clock_into_gain_live live(d, 1.0);
+    ASSERT_EQ(connected_clients(live.server), 1u);
+    auto& client = live.client;
+    auto& cancel = live.cancel;
 
-    background_run runner(ex, view, pacer, cancel);
+    background_run runner(live.ex, live.view, live.pacer, cancel);
     std::size_t seen = 0;
     auto running = client.wait_for([](const nlohmann::json& j) { return j.value("state", "") == "running" && j.value("t", 0.0) > 0.1; }, &seen);
     ASSERT_FALSE(running.is_null());
@@ -738,18 +759,11 @@ TEST(LiveView, TheRealTimeFactorIsWallPerSimulatedTimeAsInTheSummary)
     // Paced at half real time, a simulated second takes at least two wall seconds: the frame's rtf is about 2
     // (wall / simulated, as summary.json and the progress bar have it), not its inverse 0.5.
     temp_dir d;
-    const auto sys = ssp::load_system_structure(clock_into_gain(d));
-    master::execution ex(sys, {});
-    live::live_control control;
-    live::live_server server(options_for(d), [&](const std::string& m) { control.handle(m); });
-    master::realtime_pacer pacer(0.5);
-    std::atomic<bool> cancel{false};
-    live::live_view_options vo;
-    vo.frame_interval = 20ms;
-    live::live_view view(ex, server, control, pacer, &cancel, vo);
-    ws_client client(server.port());
-    ASSERT_EQ(connected_clients(server), 1u);
-    background_run runner(ex, view, pacer, cancel);
+    clock_into_gain_live live(d, 0.5);
+    ASSERT_EQ(connected_clients(live.server), 1u);
+    auto& client = live.client;
+    auto& cancel = live.cancel;
+    background_run runner(live.ex, live.view, live.pacer, cancel);
     std::size_t seen = 0;
     auto frame = client.wait_for([](const nlohmann::json& j) { return j.value("state", "") == "running" && j.value("t", 0.0) > 0.4; }, &seen);
     ASSERT_FALSE(frame.is_null());
