@@ -16,19 +16,24 @@ foreach(p IN LISTS vehicle_presets)
 endforeach()
 add_custom_target(vehicle_presets ALL DEPENDS ${preset_copies})
 
+# The SUMO network reader (lanes, connections, route checks) without ODE: the driver and the master's scenario
+# command use it too.
+add_library(adas_road_network STATIC src/road_network.cpp)
+target_include_directories(adas_road_network PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(adas_road_network PUBLIC adas_core Eigen3::Eigen PRIVATE pugixml::pugixml)
+
 add_library(adas_vehicle STATIC
   src/vehicle_spec.cpp
   src/tyre.cpp
   src/powertrain.cpp
   src/weather.cpp
-  src/road_network.cpp
   src/road_geometry.cpp
   src/lane_sensor.cpp
   src/vehicle_model.cpp
   src/vehicle_simulation.cpp)
 target_include_directories(adas_vehicle PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(adas_vehicle
-  PUBLIC adas_core PkgConfig::ODE Eigen3::Eigen
+  PUBLIC adas_core adas_road_network PkgConfig::ODE Eigen3::Eigen
   PRIVATE pugixml::pugixml nlohmann_json::nlohmann_json)
 target_compile_definitions(adas_vehicle PRIVATE
   ADAS_VEHICLE_PRESET_DIR="${ADAS_VEHICLE_PRESET_DIR}"

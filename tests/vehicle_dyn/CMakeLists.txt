@@ -12,7 +12,7 @@ if(NOT NETCONVERT)
 endif()
 set(test_net_dir ${CMAKE_CURRENT_BINARY_DIR}/nets)
 set(test_nets)
-foreach(net straight curve)
+foreach(net straight curve cross)
   set(src ${CMAKE_CURRENT_SOURCE_DIR}/nets)
   add_custom_command(OUTPUT ${test_net_dir}/${net}.net.xml
     COMMAND ${CMAKE_COMMAND} -E make_directory ${test_net_dir}
@@ -42,6 +42,7 @@ target_link_libraries(test_vehicle_files PRIVATE nlohmann_json::nlohmann_json)
 adas_vehicle_test(test_powertrain test_powertrain.cpp)
 adas_vehicle_test(test_vehicle_dynamics test_vehicle_dynamics.cpp)
 adas_vehicle_test(test_road_sensors test_road_sensors.cpp)
+adas_vehicle_test(test_road_network test_road_network.cpp)
 
 # End to end through the master: needs the FIP adapter (vehicle.fmu) and the scripted driver FMU.
 if(TARGET vehicle_fmu AND TARGET adas-cosim)

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -63,6 +64,70 @@ bool lane_allows(const pugi::xml_node& lane, const std::string& vclass)
 }
 
 } // namespace
+
+std::vector<route_leg> check_route(const road_network& net, const std::vector<std::string>& edges)
+{
+    const std::string name = net.file().string();
+    if (edges.empty()) throw adas::error(name + ": the route has no edges (give at least one edge id)");
+    std::vector<route_leg> legs;
+    for (const auto& id : edges) {
+        const net_edge* e = net.find_edge(id);
+        if (!e || e->internal)
+            throw adas::error(name + ": the route's edge '" + id + "' is not an edge of the network (edge ids are "
+                              "the <edge id> of the .net.xml; check for a typo or a net built from other sources)");
+        const bool usable = std::any_of(e->lanes.begin(), e->lanes.end(), [&](std::size_t li) { return net.lanes()[li].drivable; });
+        if (!usable)
+            throw adas::error(name + ": the route's edge '" + id + "' has no lane the ego's vehicle class may use "
+                              "(its lanes' allow/disallow exclude it; choose another route)");
+        legs.push_back({net.edge_index(*e), 0});
+    }
+    for (std::size_t i = 0; i + 1 < legs.size(); ++i) {
+        const net_edge& a = net.edges()[legs[i].edge];
+        const net_edge& b = net.edges()[legs[i + 1].edge];
+        const auto cons = net.connections_between(a, b);
+        if (cons.empty()) {
+            std::set<std::string> next;
+            for (std::size_t li : a.lanes)
+                if (net.lanes()[li].drivable)
+                    for (std::size_t ci : net.lanes()[li].links) {
+                        const net_lane& to = net.lanes()[net.connections()[ci].to_lane];
+                        if (to.drivable) next.insert(net.edges()[to.edge].id);
+                    }
+            std::string list;
+            for (const auto& n : next) list += (list.empty() ? "" : ", ") + n;
+            throw adas::error(name + ": the route goes from edge '" + a.id + "' to '" + b.id + "' (edges " +
+                              std::to_string(i + 1) + " and " + std::to_string(i + 2) + "), but no lane the ego may "
+                              "use connects them (from '" + a.id + "' it can go to: " + (list.empty() ? "nowhere" : list) +
+                              "; let SUMO's router compute the route: --ego-route FROM,TO)");
+        }
+        legs[i].dir = cons.front()->dir;
+    }
+    return legs;
+}
+
+int route_turns(const std::vector<route_leg>& legs)
+{
+    return static_cast<int>(std::count_if(legs.begin(), legs.end(), [](const route_leg& l) { return l.dir != 0 && l.dir != 's'; }));
+}
+
+double route_length(const road_network& net, const std::vector<route_leg>& legs)
+{
+    double len = 0;
+    for (std::size_t i = 0; i < legs.size(); ++i) {
+        const net_edge& e = net.edges()[legs[i].edge];
+        for (std::size_t li : e.lanes)
+            if (net.lanes()[li].drivable) {
+                len += net.lanes()[li].length_m;
+                break;
+            }
+        if (i + 1 < legs.size()) {
+            const auto cons = net.connections_between(e, net.edges()[legs[i + 1].edge]);
+            if (!cons.empty())
+                for (std::size_t v : cons.front()->via) len += net.lanes()[v].length_m;
+        }
+    }
+    return len;
+}
 
 double polyline_length(const std::vector<vec2>& points)
 {
@@ -144,6 +209,7 @@ road_network road_network::load(const std::filesystem::path& file, const std::st
                 throw adas::error(where + ": shape has fewer than two distinct points (fix the net)");
             }
             lane.drivable = lane_allows(l, vclass);
+            lane.speed_mps = l.attribute("speed").as_double(13.89);
             lane.length_m = polyline_length(lane.shape);
             by_index.emplace_back(lane.index, net.lanes_.size());
             net.lanes_.push_back(std::move(lane));
@@ -154,7 +220,77 @@ road_network road_network::load(const std::filesystem::path& file, const std::st
         net.edges_.push_back(std::move(edge));
     }
     if (net.lanes_.empty()) throw adas::error(name + ": the network has no lanes (check the netconvert input)");
+    net.read_connections(root);
     return net;
+}
+
+void road_network::read_connections(const pugi::xml_node& root)
+{
+    std::map<std::string, std::size_t> lane_by_id;
+    for (std::size_t i = 0; i < lanes_.size(); ++i) lane_by_id.emplace(lanes_[i].id, i);
+    auto find_lane = [&](const std::string& id) -> std::optional<std::size_t> {
+        const auto it = lane_by_id.find(id);
+        if (it == lane_by_id.end()) return std::nullopt;
+        return it->second;
+    };
+    auto lane_of = [&](const pugi::xml_node& c, const char* edge_attr, const char* lane_attr) {
+        return find_lane(std::string(c.attribute(edge_attr).value()) + "_" + c.attribute(lane_attr).value());
+    };
+    // An internal lane that a junction splits (a left turn waiting inside it) goes on through a second internal
+    // lane: <connection from=":J_4" fromLane="0" via=":J_12_0" .../>.
+    std::map<std::size_t, std::size_t> internal_next;
+    std::vector<pugi::xml_node> normal;
+    for (const auto& c : root.children("connection")) {
+        const std::string from = c.attribute("from").value();
+        if (from.empty()) continue;
+        if (from.front() == ':') {
+            const auto a = lane_of(c, "from", "fromLane");
+            const auto b = c.attribute("via") ? find_lane(c.attribute("via").value()) : std::nullopt;
+            if (a && b) internal_next[*a] = *b;
+        } else {
+            normal.push_back(c);
+        }
+    }
+    for (const auto& c : normal) {
+        const auto from = lane_of(c, "from", "fromLane");
+        const auto to = lane_of(c, "to", "toLane");
+        if (!from || !to || edges_[lanes_[*to].edge].internal) continue; // walking areas, crossings, left-out lanes
+        net_connection con;
+        con.from_lane = *from;
+        con.to_lane = *to;
+        const std::string dir = c.attribute("dir").value(), state = c.attribute("state").value();
+        con.dir = dir.empty() ? 's' : dir.front();
+        con.state = state.empty() ? 'M' : state.front();
+        if (c.attribute("via")) {
+            auto v = find_lane(c.attribute("via").value());
+            for (int guard = 0; v && guard < 8; ++guard) { // at most a few internal lanes per junction
+                con.via.push_back(*v);
+                const auto it = internal_next.find(*v);
+                v = it == internal_next.end() ? std::nullopt : std::optional<std::size_t>(it->second);
+            }
+        }
+        lanes_[con.from_lane].links.push_back(connections_.size());
+        connections_.push_back(std::move(con));
+    }
+}
+
+std::vector<const net_connection*> road_network::connections_between(const net_edge& from, const net_edge& to) const
+{
+    std::vector<const net_connection*> out;
+    const std::size_t to_index = edge_index(to);
+    for (std::size_t li : from.lanes) {
+        if (!lanes_[li].drivable) continue;
+        for (std::size_t ci : lanes_[li].links) {
+            const net_connection& c = connections_[ci];
+            if (lanes_[c.to_lane].edge == to_index && lanes_[c.to_lane].drivable) out.push_back(&c);
+        }
+    }
+    return out;
+}
+
+bool road_network::connected(const net_edge& from, const net_edge& to) const
+{
+    return !connections_between(from, to).empty();
 }
 
 const net_edge* road_network::find_edge(const std::string& id) const

@@ -10,6 +10,10 @@
 
 #include <Eigen/Core>
 
+namespace pugi {
+class xml_node;
+}
+
 namespace adas::vehicle {
 
 using vec2 = Eigen::Vector2d;
@@ -23,6 +27,20 @@ struct net_lane {
     std::vector<vec2> shape; ///< centre line in driving direction (at least two distinct points)
     bool drivable = true;   ///< open to the vehicle's SUMO class (allow/disallow)
     double length_m = 0;    ///< length of `shape`
+    double speed_mps = 13.89; ///< the lane's speed limit (SUMO's attribute `speed`)
+    std::vector<std::size_t> links; ///< indices into road_network::connections() of the connections leaving this lane
+};
+
+/// A connection: which lane of an edge leads into which lane of the next edge through the junction, and the
+/// internal lane that carries a vehicle across (`<connection from to fromLane toLane via dir state>` of a normal
+/// edge; connections between internal lanes are folded into `via`).
+struct net_connection {
+    std::size_t from_lane = 0;        ///< index into road_network::lanes()
+    std::size_t to_lane = 0;          ///< index into road_network::lanes() (a lane of a normal edge)
+    std::vector<std::size_t> via;     ///< the internal lanes crossed, in order (empty: none, e.g. a dead-end net)
+    char dir = 's';                   ///< SUMO's direction: s straight, l/r left/right, L/R partly, t turnaround
+    char state = 'M';                 ///< SUMO's link state: M/m major/minor (priority), = all-way, s stop, O/o off, G/g/y/r TLS
+    bool turn() const noexcept { return dir != 's'; } ///< any direction but straight
 };
 
 /// One edge (road section in one direction) or internal junction edge.
@@ -55,16 +73,42 @@ public:
     const net_edge* find_edge(const std::string& id) const;
     /// The lane `index` of `edge_id`; throws adas::error naming the edges or lane indices there are.
     const net_lane& lane(const std::string& edge_id, int index) const;
+    /// Every connection between normal edges (dead-end and internal-to-internal ones left out).
+    const std::vector<net_connection>& connections() const noexcept { return connections_; }
+    /// The index of `edge` in edges().
+    std::size_t edge_index(const net_edge& edge) const noexcept { return static_cast<std::size_t>(&edge - edges_.data()); }
+    /// True when some drivable lane of edge `from` connects to a drivable lane of edge `to`.
+    bool connected(const net_edge& from, const net_edge& to) const;
+    /// The connections from drivable lanes of `from` to drivable lanes of `to`, by from-lane index.
+    std::vector<const net_connection*> connections_between(const net_edge& from, const net_edge& to) const;
     /// The point `pos_m` along the lane's centre line (from its start) and the lane's heading there. Throws
     /// adas::error when pos_m is outside 0 .. length.
     pose2 lane_pose(const net_lane& lane, double pos_m) const;
 
 private:
+    void read_connections(const pugi::xml_node& root);
+
     std::filesystem::path file_;
     std::vector<net_edge> edges_;
     std::vector<net_lane> lanes_;
+    std::vector<net_connection> connections_;
     std::map<std::string, std::size_t> edge_index_;
 };
+
+/// An edge of a route with how the route leaves it.
+struct route_leg {
+    std::size_t edge = 0;      ///< index into road_network::edges()
+    char dir = 0;              ///< direction of the connection to the next edge (0 on the last)
+};
+
+/// Checks a route (normal edge ids in driving order) on `net`: every edge exists and has a drivable lane, and each
+/// edge connects to the next through drivable lanes. Returns the legs; throws adas::error naming the first unknown
+/// edge or broken pair and what the edge does connect to.
+std::vector<route_leg> check_route(const road_network& net, const std::vector<std::string>& edges);
+/// Junction turns of a route (connections with a direction other than straight).
+int route_turns(const std::vector<route_leg>& legs);
+/// Length of a route: the lane-0 lengths of its edges plus the internal lanes between them [m].
+double route_length(const road_network& net, const std::vector<route_leg>& legs);
 
 /// Length of a polyline.
 double polyline_length(const std::vector<vec2>& points);
