@@ -17,7 +17,7 @@ add_library(adas_traffic STATIC
 target_include_directories(adas_traffic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # libsumocpp and libtracicpp export the same libsumo:: data types and tcpip:: helpers, built from the same sources
 # of one SUMO release, and their APIs in different namespaces (libsumo:: / libtraci::): both link into one binary.
-target_link_libraries(adas_traffic PUBLIC adas_core SUMO::libsumocpp SUMO::libtracicpp PRIVATE pugixml::pugixml)
+target_link_libraries(adas_traffic PUBLIC adas_core SUMO::libsumocpp SUMO::libtracicpp PRIVATE adas_road_network pugixml::pugixml)
 target_compile_definitions(adas_traffic PUBLIC ADAS_SUMO_HOME="${ADAS_SUMO_HOME}"
   ADAS_SUMO_NETS_DIR="${ADAS_SUMO_NETS_DIR}")
 

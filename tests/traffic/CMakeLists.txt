@@ -16,6 +16,12 @@ adas_traffic_test(test_sumo_config test_sumo_config.cpp)
 adas_traffic_test(test_ego_script test_ego_script.cpp)
 adas_traffic_test(test_traffic_simulation test_traffic_simulation.cpp)
 adas_traffic_test(test_traffic_backends test_traffic_backends.cpp)
+if(TARGET adas_vehicle)  # the test net cross is built by tests/vehicle_dyn (vehicle_test_nets)
+  adas_traffic_test(test_foreign_config test_foreign_config.cpp)
+  target_compile_definitions(test_foreign_config PRIVATE
+    ADAS_TEST_CROSS_NET="${PROJECT_BINARY_DIR}/tests/vehicle_dyn/nets/cross.net.xml")
+  add_dependencies(test_foreign_config vehicle_test_nets)
+endif()
 
 # End to end: adas-cosim runs scenarios/traffic_*.ssd with traffic.fmu (the tool through the FIP adapter) and the
 # scripted ego.

@@ -206,6 +206,32 @@ public:
         return checked("vehicletype.getMinGap", [&] { return ::SUMO_NS::VehicleType::getMinGap(type); });
     }
 
+    std::string vehicle_type_class(const std::string& type) override
+    {
+        select();
+        return checked("vehicletype.getVehicleClass", [&] { return ::SUMO_NS::VehicleType::getVehicleClass(type); });
+    }
+    void define_vehicle_type(const std::string& id, double length, double width, double min_gap, double accel,
+                             double decel, double emergency_decel, double max_speed) override
+    {
+        select();
+        checked("vehicletype.copy", [&] {
+            ::SUMO_NS::VehicleType::copy("DEFAULT_VEHTYPE", id);
+            ::SUMO_NS::VehicleType::setVehicleClass(id, "passenger");
+            ::SUMO_NS::VehicleType::setLength(id, length);
+            ::SUMO_NS::VehicleType::setWidth(id, width);
+            ::SUMO_NS::VehicleType::setMinGap(id, min_gap);
+            ::SUMO_NS::VehicleType::setAccel(id, accel);
+            ::SUMO_NS::VehicleType::setDecel(id, decel);
+            ::SUMO_NS::VehicleType::setEmergencyDecel(id, emergency_decel);
+            ::SUMO_NS::VehicleType::setMaxSpeed(id, max_speed);
+            ::SUMO_NS::VehicleType::setImperfection(id, 0.0);
+            ::SUMO_NS::VehicleType::setSpeedFactor(id, 1.0);
+            ::SUMO_NS::VehicleType::setColor(id, ::libsumo::TraCIColor(255, 0, 0, 255));
+            return 0;
+        });
+    }
+
     int vehicle_count() override
     {
         select();
@@ -255,6 +281,25 @@ public:
         return checked("vehicle.getNextTLS", [&] {
             std::vector<next_tls_info> out;
             for (const auto& d : ::SUMO_NS::Vehicle::getNextTLS(id)) out.push_back({d.id, d.tlIndex, d.dist, d.state});
+            return out;
+        });
+    }
+    std::vector<next_link_info> lane_links(const std::string& lane) override
+    {
+        select();
+        return checked("lane.getLinks", [&] {
+            std::vector<next_link_info> out;
+            for (const auto& c : ::SUMO_NS::Lane::getLinks(lane)) {
+                next_link_info l;
+                l.approached_lane = c.approachedLane;
+                l.has_priority = c.hasPrio;
+                l.is_open = c.isOpen;
+                l.has_foe = c.hasFoe;
+                l.internal_length = c.length;
+                l.state = c.state.empty() ? 'M' : c.state.front();
+                l.dir = c.direction.empty() ? 's' : c.direction.front();
+                out.push_back(std::move(l));
+            }
             return out;
         });
     }

@@ -6,11 +6,13 @@
 #include <cstdio>
 #include <cstdlib>
 #include <numbers>
+#include <string_view>
 #include <unordered_set>
 
 #include <pugixml.hpp>
 
 #include "adas/core/error.h"
+#include "adas/vehicle/road_network.h"
 
 namespace fs = std::filesystem;
 
@@ -163,12 +165,10 @@ void traffic_simulation::start(sim_time t0, const ego_input& ego0)
     lane_speed_cache_.clear();
     ego_added_ = ego_in_net_ = false;
     ego_reinsertions_ = 0;
+    notes_.clear();
+    peak_vehicles_ = 0;
     if (options_.ego) {
-        const auto types = api_->vehicle_type_ids();
-        if (std::find(types.begin(), types.end(), options_.ego_type) == types.end())
-            throw adas::error("vehicle type '" + options_.ego_type + "' of the ego is not defined by the files of " +
-                              config_.file.string() + " (add a <vType id=\"" + options_.ego_type +
-                              "\"/>, e.g. by loading sumo_nets/common/vtypes.add.xml as an additional file)");
+        define_ego_type();
         ego_min_gap_ = api_->vehicle_type_min_gap(options_.ego_type);
         define_ego_route(ego0);
         add_ego();
@@ -178,6 +178,38 @@ void traffic_simulation::start(sim_time t0, const ego_input& ego0)
     last_speed_limit_ = speed_limit_at(ego0);
     out_.speed_limit = last_speed_limit_;
     out_.vehicles = api_->vehicle_count();
+}
+
+void traffic_simulation::define_ego_type()
+{
+    const auto types = api_->vehicle_type_ids();
+    if (std::find(types.begin(), types.end(), options_.ego_type) != types.end()) return;
+    // A configuration from elsewhere knows nothing of our ego: give it the project's ego type
+    // (sumo_nets/common/vtypes.add.xml: a passenger car, minGap 0 so that leader gaps are bumper to bumper).
+    api_->define_vehicle_type(options_.ego_type, 4.6, 1.85, 0.0, 3.0, 6.0, 9.0, 70.0);
+    notes_.push_back("the files of " + config_.file.string() + " define no vehicle type '" + options_.ego_type +
+                     "' for the ego: added the project's (passenger car, 4.6 m x 1.85 m, minGap 0)");
+}
+
+double traffic_simulation::yield_distance()
+{
+    if (ego_lane_.empty() || ego_lane_.starts_with(":")) return -1; // on a junction: already in it
+    const auto cut = ego_lane_.rfind('_');
+    if (cut == std::string::npos) return -1;
+    const std::string edge = ego_lane_.substr(0, cut);
+    const auto here = std::find(route_now_.begin(), route_now_.end(), edge);
+    if (here == route_now_.end() || here + 1 == route_now_.end()) return -1; // the route ends before the junction
+    const std::string& next = *(here + 1);
+    for (const next_link_info& l : api_->lane_links(ego_lane_)) {
+        const auto c = l.approached_lane.rfind('_');
+        if (c == std::string::npos || l.approached_lane.substr(0, c) != next) continue;
+        // traffic lights: tls_state / tls_dist; a major link, or one SUMO would let a vehicle arriving now pass
+        if (std::string_view("GgyYrRu").find(l.state) != std::string_view::npos) return -1;
+        if (l.has_priority || l.is_open) return -1;
+        const double d = api_->driving_distance(options_.ego_id, next, 0.0);
+        return d < 0 ? -1.0 : std::max(0.0, d - l.internal_length);
+    }
+    return -1;
 }
 
 void traffic_simulation::define_ego_route(const ego_input& ego0)
@@ -200,6 +232,13 @@ void traffic_simulation::define_ego_route(const ego_input& ego0)
                 throw adas::error("ego_route: edge '" + b + "' does not follow '" + a + "' in " +
                                   config_.net_file.string() + " (no lane of " + a + " connects to " + b +
                                   "; list the edges of the route one after another, as the vehicle drives them)");
+        }
+        // lanes the ego's class may use: a route along a bus lane or a footpath passes the checks above
+        const std::string vclass = api_->vehicle_type_class(options_.ego_type);
+        try {
+            adas::vehicle::check_route(adas::vehicle::road_network::load(config_.net_file, vclass), options_.ego_route);
+        } catch (const adas::error& e) {
+            throw adas::error("ego_route (vehicle class " + vclass + "): " + e.what());
         }
         ego_route_ = options_.ego_route;
     } else {
@@ -446,6 +485,7 @@ void traffic_simulation::read_outputs(const ego_input& ego)
         ego_counted = std::find(ids.begin(), ids.end(), options_.ego_id) != ids.end() ? 1 : 0;
     }
     out_.vehicles = api_->vehicle_count() - ego_counted;
+    peak_vehicles_ = std::max(peak_vehicles_, out_.vehicles);
     // The vehicles on lanes (teleporting ones are not) and their speeds, the ego taken out.
     auto road = api_->road_traffic_totals();
     if (ego_in_net_ && road.vehicles > 0) {
@@ -459,6 +499,7 @@ void traffic_simulation::read_outputs(const ego_input& ego)
         out_.leader_speed = 0;
         out_.tls_state = 0;
         out_.tls_dist = -1;
+        out_.yield_dist = -1;
         out_.route_left = -1;
         last_speed_limit_ = speed_limit_at(ego);
         out_.speed_limit = last_speed_limit_;
@@ -485,6 +526,7 @@ void traffic_simulation::read_outputs(const ego_input& ego)
         out_.tls_state = tls_state_from_signal(tls.front().state);
         out_.tls_dist = tls.front().distance;
     }
+    out_.yield_dist = yield_distance();
     out_.route_left = route_left();
 }
 

@@ -60,6 +60,7 @@ public:
         v.bind("mean_speed", out_.mean_speed).output().unit("m/s");
         v.bind("ego_collisions", out_.ego_collisions).output();
         v.bind("route_left", out_.route_left).output().unit("m");
+        v.bind("yield_dist", out_.yield_dist).output().unit("m");
         v.bind("vehicle_states", vehicle_states_).local().description("background vehicles for the live view");
         v.bind("tls_states", tls_states_).local().description("every traffic light's state for the live view");
     }
@@ -77,7 +78,13 @@ public:
         if (!(p_.step_length > 0))
             throw adas::error("step_length " + std::to_string(p_.step_length) + " s must be positive (e.g. 0.02)");
         o.step_length = from_seconds(p_.step_length);
-        o.scale = p_.scale;
+        // -1: the built-in networks' demand is the stress demand (a tenth is normal traffic); anyone else's is kept
+        const bool built_in = p_.sumocfg.find('/') == std::string::npos && !p_.sumocfg.ends_with(".sumocfg");
+        scale_ = p_.scale < 0 && p_.scale > -1.5 ? (built_in ? 0.1 : 1.0) : p_.scale;
+        if (p_.scale < 0 && !(p_.scale > -1.5))
+            throw adas::error("scale " + std::to_string(p_.scale) + " is negative (give the fraction of the demand, "
+                              "e.g. 1 as it is, 0.1 a tenth; or -1 for the default)");
+        o.scale = scale_;
         o.backend = backend_from_string(p_.backend);
         o.gui = p_.gui;
         o.ego_route = split_words(p_.ego_route);
@@ -92,8 +99,12 @@ public:
         refresh_vehicle_states(time(), true);
         std::ostringstream what;
         what << "SUMO started: " << sim_->config().file.string() << ", " << to_string(sim_->options().backend)
-             << ", seed " << p_.seed << ", scale " << p_.scale << ", step " << p_.step_length << " s";
+             << ", seed " << p_.seed << ", scale " << scale_ << ", step " << p_.step_length << " s";
         log_info(what.str());
+        for (const auto& note : sim_->notes()) log_info(note);
+        if (scale_ != 1.0)
+            log_info("the demand of " + sim_->config().file.string() + " is scaled by " + number(scale_) +
+                     " (traffic.scale; 1 keeps it as it is)");
     }
 
     void step(sim_time, sim_duration h) override
@@ -110,7 +121,8 @@ public:
         std::string summary = "SUMO summary: " + std::to_string(out_.teleports) + " teleports, " +
                               std::to_string(out_.collisions) + " collisions (" +
                               std::to_string(out_.ego_collisions) + " of the ego), " + std::to_string(out_.vehicles) +
-                              " vehicles at the end";
+                              " vehicles at the end, at most " + std::to_string(sim_->peak_vehicles()) +
+                              " at once (demand scale " + number(scale_) + ")";
         if (sim_->ego_reinsertions() > 0)
             summary += ", ego re-added " + std::to_string(sim_->ego_reinsertions()) + " times";
         if (out_.teleports > 0 || out_.collisions > 0) log_warning(summary);
@@ -141,15 +153,23 @@ private:
         next_states_ = now + from_seconds(p_.vehicle_states_period);
     }
 
+    static std::string number(double v)
+    {
+        std::ostringstream s;
+        s << v;
+        return s.str();
+    }
+
     std::filesystem::path resource_dir_;
     std::unique_ptr<traffic_simulation> sim_;
+    double scale_ = 1.0; ///< the scale in use (the parameter's -1 resolved)
 
     /// The parameters with their start values (traffic.json says the same).
     struct parameters {
         std::string sumocfg = "city";
         std::int32_t seed = 42;
         double step_length = 0.02;
-        double scale = 0.1;
+        double scale = -1;
         std::string backend = "libsumo";
         bool gui = false;
         std::string ego_route;

@@ -38,6 +38,17 @@ struct next_tls_info {
     char state = 'O';    ///< the link's signal: G g y Y r R u o O s
 };
 
+/// One link of a lane into the junction at its end (lane.getLinks).
+struct next_link_info {
+    std::string approached_lane; ///< the lane after the junction
+    bool has_priority = true;    ///< the link is major (no need to yield)
+    bool is_open = true;         ///< SUMO would let a vehicle arriving now pass (no foe it must yield to)
+    bool has_foe = false;        ///< a foe approaches the junction now
+    double internal_length = 0;  ///< length of the link's internal lanes [m]
+    char state = 'M';            ///< SUMO's link state (M, m, =, s, w, G, g, y, r, ...)
+    char dir = 's';              ///< s, l, r, L, R, t
+};
+
 /// A position on the road network (simulation.convertRoad).
 struct road_position {
     std::string edge;
@@ -109,6 +120,12 @@ public:
     virtual std::vector<std::string> vehicle_type_ids() = 0;
     /// vehicletype.getMinGap [m].
     virtual double vehicle_type_min_gap(const std::string& type) = 0;
+    /// vehicletype.getVehicleClass ("passenger", "truck", ...).
+    virtual std::string vehicle_type_class(const std::string& type) = 0;
+    /// Defines vehicle type `id` as a copy of SUMO's DEFAULT_VEHTYPE with these values (vehicletype.copy and setters):
+    /// length, width, minGap [m], accel, decel, emergencyDecel [m/s²], maxSpeed [m/s], sigma 0, speed factor 1.
+    virtual void define_vehicle_type(const std::string& id, double length, double width, double min_gap, double accel,
+                                     double decel, double emergency_decel, double max_speed) = 0;
 
     /// vehicle.getIDCount: vehicles in the network (not those still waiting to be inserted).
     virtual int vehicle_count() = 0;
@@ -127,6 +144,8 @@ public:
     virtual std::optional<leader_info> leader(const std::string& id, double range) = 0;
     /// vehicle.getNextTLS, nearest first.
     virtual std::vector<next_tls_info> next_tls(const std::string& id) = 0;
+    /// lane.getLinks: the links from the end of `lane` into the junction.
+    virtual std::vector<next_link_info> lane_links(const std::string& lane) = 0;
     /// vehicle.getRoute: the edges of its route now (SUMO replaces it when a remote-controlled vehicle leaves it).
     virtual std::vector<std::string> vehicle_route(const std::string& id) = 0;
     /// vehicle.setRoute: the first edge must be the one it is on (on a junction: the one it came from).

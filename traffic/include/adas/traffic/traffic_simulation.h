@@ -73,6 +73,9 @@ struct traffic_outputs {
     std::int32_t teleports = 0;  ///< SUMO teleports since the start (jams resolved by moving a vehicle on)
     double mean_speed = 0;       ///< mean speed of the background vehicles on the roads [m/s]; 0 when there are none
     std::int32_t ego_collisions = 0; ///< collisions the ego was in since the start (part of `collisions`)
+    double yield_dist = -1;   ///< to the stop line of the next junction where the ego must give way now (its link is
+                              ///< not major and SUMO would not let it pass now: a foe approaches) [m]; -1 none
+                              ///< (traffic lights are tls_state / tls_dist)
     double route_left = -1;   ///< along the ego's route from its front to the end of the route's last edge [m]; -1
                               ///< unknown (no ego, off the network)
 };
@@ -126,6 +129,10 @@ public:
     const std::vector<std::string>& ego_route_now() const noexcept { return route_now_; }
     /// The SUMO client (for tests and benchmarks: direct queries).
     sumo_api& api() noexcept { return *api_; }
+    /// What start() did that the user should know (e.g. the ego's vehicle type added), one sentence each.
+    const std::vector<std::string>& notes() const noexcept { return notes_; }
+    /// The most background vehicles in the network at once since the start.
+    int peak_vehicles() const noexcept { return peak_vehicles_; }
     /// How often the ego had to be added again because SUMO had removed it (end of route, teleport).
     int ego_reinsertions() const noexcept { return ego_reinsertions_; }
 
@@ -142,6 +149,8 @@ private:
     void set_route_now(std::vector<std::string> route);
     double route_left();
     void read_outputs(const ego_input& ego);
+    void define_ego_type();
+    double yield_distance();
     double lane_speed(const std::string& lane);
     double speed_limit_at(const ego_input& ego);
 
@@ -166,6 +175,8 @@ private:
     std::string ego_lane_;                    ///< the ego's lane after the last SUMO step ("" off the network)
     std::unordered_map<std::string, double> lane_speed_cache_;
     std::set<std::string> colliding_;         ///< vehicles in a collision in the last step
+    std::vector<std::string> notes_;
+    int peak_vehicles_ = 0;
 };
 
 } // namespace adas::traffic
