@@ -161,7 +161,7 @@ def bezier(p0, p1, p2, p3, n):
 
 
 def motorway():
-    """A dual-carriageway motorway of 4.3 km near 50.80 N 6.10 E (3 lanes each way, 130 km/h, curves of 1200 m
+    """A dual-carriageway motorway of 4.06 km near 50.80 N 6.10 E (3 lanes each way, 130 km/h, curves of 1200 m
     and 1000 m radius) and a secondary road parallel to it 250 m to the south; an on-ramp from that road onto the
     eastbound carriageway, an off-ramp from it to a local road back to the parallel road, and a half diamond for
     the westbound carriageway at a road that bridges the motorway (no shared node where it crosses)."""
