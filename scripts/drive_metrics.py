@@ -7,7 +7,12 @@ Reads RESULTS_DIR/results.csv (and summary.json when there is one) as `adas-cosi
            lane departures (a seen lane line nearer than --half-width to the measuring point, from
            vehicle.lane_d_left/right: count and total time), red-light violations (the stop line crossed while the
            light was red: tls_dist goes from at most --stop-line-window metres to none (-1) or jumps up to the next
-           light, and tls_state was 3 just before), collisions (traffic.ego_collisions), distance, speeds;
+           light, and tls_state was 3 just before), collisions (traffic.ego_collisions), distance, speeds, time off
+           the road and the fraction of the time on it (vehicle.on_road);
+  route    the driver's route: its length (driver.route_length), the progress along it in the last row
+           (driver.route_progress), the fraction done, whether it was completed (progress at least
+           --route-complete-margin short of the length, or driver.route_done true in the last row), the turns taken
+           (driver.turns_done in the last row);
   traffic  teleports and collisions (the run's totals), peak and mean background vehicles, the mean speed of the
            background vehicles (traffic.mean_speed weighted by traffic.vehicles over time);
   run      status, simulated and wall time, real-time factor (summary.json).
@@ -16,7 +21,7 @@ Each row of results.csv stands for the time until the next row. Writes RESULTS_D
 RESULTS_DIR/metrics.md unless --json / --md name other files; prints the markdown.
 
   scripts/drive_metrics.py RESULTS_DIR [--json OUT] [--md OUT] [--traffic traffic] [--vehicle vehicle]
-                           [--route-end-window 20]
+                           [--driver driver] [--route-end-window 20] [--route-complete-margin 30]
 """
 import argparse
 import csv
@@ -120,7 +125,21 @@ def red_light_metrics(tls_dist, tls_state, time, window):
 
 def off_road_metrics(on_road, time, dt):
     runs = intervals([v == 0 for v in on_road], time, dt)
-    return {"off_road_time_s": float(sum(d for _, d in runs)), "off_road_starts_s": [t for t, _ in runs]}
+    total = sum(dt)
+    on = sum(d for v, d in zip(on_road, dt) if v != 0)
+    return {"off_road_time_s": float(sum(d for _, d in runs)), "off_road_starts_s": [t for t, _ in runs],
+            "on_road_fraction": on / total if total > 0 else (1.0 if on_road and on_road[0] != 0 else 0.0)}
+
+
+def route_metrics(length, progress, done, turns, margin):
+    """The route as the driver reports it in the last row (columns that are missing are None): completed when the
+    progress is at least `margin` short of the length, or when the driver says it is done."""
+    L, P, D = last(length), last(progress), last(done)
+    by_progress = L is not None and P is not None and P >= L - margin
+    completed = None if L is None and D is None else bool(by_progress or (D is not None and D != 0))
+    return {"length_m": L, "progress_m": P, "completion": P / L if L and P is not None and L > 0 else None,
+            "completed": completed, "done_flag": None if D is None else D != 0, "turns_done": as_int(last(turns)),
+            "complete_margin_m": margin}
 
 
 def route_end_metrics(route_left, speed, time, window):
@@ -150,16 +169,17 @@ def as_int(v):
 
 
 def metrics(results_dir, traffic="traffic", vehicle="vehicle", gap_threshold=2.0, half_width=0.9,
-            stop_line_window=5.0, route_end_window=20.0):
+            stop_line_window=5.0, route_end_window=20.0, driver="driver", route_complete_margin=30.0):
     """The report of one results directory as a dict (what metrics.json holds)."""
     results_dir = pathlib.Path(results_dir)
     csv_path = results_dir / "results.csv"
     if not csv_path.exists():
         raise SystemExit(f"{csv_path}: not found (give the --out directory of an adas-cosim run)")
-    T, V = traffic + ".", vehicle + "."
+    T, V, D = traffic + ".", vehicle + ".", driver + "."
     names = ["time", T + "leader_gap", T + "tls_state", T + "tls_dist", T + "vehicles", T + "collisions",
              T + "teleports", T + "mean_speed", T + "ego_collisions", T + "route_left", V + "lane_d_left",
-             V + "lane_d_right", V + "speed", V + "x", V + "y", V + "on_road"]
+             V + "lane_d_right", V + "speed", V + "x", V + "y", V + "on_road", D + "route_length",
+             D + "route_progress", D + "route_done", D + "turns_done"]
     c = read_columns(csv_path, names)
     time = c["time"]
     dt = durations(time)
@@ -187,6 +207,10 @@ def metrics(results_dir, traffic="traffic", vehicle="vehicle", gap_threshold=2.0
         xs, ys = c[V + "x"], c[V + "y"]
         ego["distance_m"] = sum(math.hypot(xs[i + 1] - xs[i], ys[i + 1] - ys[i]) for i in range(len(xs) - 1))
     out["ego"] = ego
+
+    if any(D + n in c for n in ("route_length", "route_progress", "route_done", "turns_done")):
+        out["route"] = route_metrics(c.get(D + "route_length", []), c.get(D + "route_progress", []),
+                                     c.get(D + "route_done", []), c.get(D + "turns_done", []), route_complete_margin)
 
     tr = {"teleports": as_int(last(c.get(T + "teleports", []))),
           "collisions": as_int(last(c.get(T + "collisions", [])))}
@@ -228,9 +252,21 @@ def route_end_text(e):
     return f"yes, {fmt(e['route_left_end_m'], ' m', 1)} before it since {fmt(e['route_end_stop_time_s'], ' s', 1)}"
 
 
+def pct(v):
+    return "–" if v is None else f"{100 * v:.1f} %"
+
+
+def completed_text(rt):
+    if rt.get("completed") is None:
+        return "–"
+    if not rt["completed"]:
+        return "no"
+    return "yes" + (" (the driver says done)" if rt.get("done_flag") else "")
+
+
 def markdown(m):
-    """metrics.md: two tables, the ego's and the traffic's, and the run's speed."""
-    e, t, r = m["ego"], m["traffic"], m.get("run", {})
+    """metrics.md: tables of the ego, its route and the traffic, and the run's speed."""
+    e, t, r, rt = m["ego"], m["traffic"], m.get("run", {}), m.get("route", {})
     title = r.get("system") or pathlib.Path(m["results_dir"]).name
     lines = [f"# Drive metrics: {title}", "",
              f"{fmt(m['simulated_s'], ' s', 1)} simulated ({m['rows']} rows of results.csv)" +
@@ -250,10 +286,16 @@ def markdown(m):
                 " (at " + ", ".join(fmt(x, " s", 1) for x in e["red_light_violation_times_s"]) + ")") + " |",
              f"| collisions of the ego | {fmt(e.get('collisions'))} |",
              f"| time off the road | {fmt(e.get('off_road_time_s'), ' s')} |",
+             f"| time on the road | {pct(e.get('on_road_fraction'))} |",
              f"| least distance to the end of the route | {fmt(e.get('route_left_min_m'), ' m')} |",
              f"| stopped at the end of the route | {route_end_text(e)} |",
              f"| distance driven | {fmt(e.get('distance_m'), ' m', 0)} |",
              f"| mean / max speed | {fmt(e.get('mean_speed_m_s'), ' m/s')} / {fmt(e.get('max_speed_m_s'), ' m/s')} |",
+             "", "| route | value |", "|---|---|",
+             f"| length / progress at the end | {fmt(rt.get('length_m'), ' m', 0)} / "
+             f"{fmt(rt.get('progress_m'), ' m', 0)} ({pct(rt.get('completion'))}) |",
+             f"| completed (within {fmt(rt.get('complete_margin_m'), ' m', 0)} of the end) | {completed_text(rt)} |",
+             f"| turns taken | {fmt(rt.get('turns_done'))} |",
              "", "| traffic | value |", "|---|---|",
              f"| background vehicles, peak | {fmt(t.get('peak_vehicles'))}"
              + (f" (at {fmt(t.get('peak_vehicles_time_s'), ' s', 1)})" if t.get("peak_vehicles") is not None else "")
@@ -272,6 +314,7 @@ def main(argv=None):
     ap.add_argument("--md", help="where to write the markdown report (default RESULTS_DIR/metrics.md)")
     ap.add_argument("--traffic", default="traffic", help="the traffic component's name (default traffic)")
     ap.add_argument("--vehicle", default="vehicle", help="the ego vehicle component's name (default vehicle)")
+    ap.add_argument("--driver", default="driver", help="the driver model component's name (default driver)")
     ap.add_argument("--gap-threshold", type=float, default=2.0, help="gap to the leader counted as too close [m]")
     ap.add_argument("--half-width", type=float, default=0.9,
                     help="a lane line nearer than this to the measuring point is a departure [m] (half the car)")
@@ -279,9 +322,11 @@ def main(argv=None):
                     help="tls_dist at most this before it disappears counts as crossing the stop line [m]")
     ap.add_argument("--route-end-window", type=float, default=20.0,
                     help="standing at most this before the end of the route counts as stopped at its end [m]")
+    ap.add_argument("--route-complete-margin", type=float, default=30.0,
+                    help="progress at most this short of the route's length counts as completed [m]")
     args = ap.parse_args(argv)
     m = metrics(args.results_dir, args.traffic, args.vehicle, args.gap_threshold, args.half_width,
-                args.stop_line_window, args.route_end_window)
+                args.stop_line_window, args.route_end_window, args.driver, args.route_complete_margin)
     d = pathlib.Path(args.results_dir)
     json_path = pathlib.Path(args.json) if args.json else d / "metrics.json"
     md_path = pathlib.Path(args.md) if args.md else d / "metrics.md"

@@ -77,6 +77,15 @@ def write_run(directory, columns=COLUMNS, summary=True):
              "steps": 200, "threads": 2}))
 
 
+def write_csv(directory, columns, rows):
+    """A results.csv of the given columns and rows in directory (made when missing)."""
+    directory.mkdir(parents=True, exist_ok=True)
+    with open(directory / "results.csv", "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(columns)
+        w.writerows(rows)
+
+
 class DriveMetrics(unittest.TestCase):
     def setUp(self):
         self.tmp = tempfile.TemporaryDirectory()
@@ -112,7 +121,9 @@ class DriveMetrics(unittest.TestCase):
         self.assertAlmostEqual(e["distance_m"], 200.0)
         self.assertAlmostEqual(e["mean_speed_m_s"], 10.0)
         self.assertEqual(e["off_road_time_s"], 0.0)
+        self.assertEqual(e["on_road_fraction"], 1.0)
         self.assertNotIn("stopped_at_route_end", e)         # no traffic.route_left column
+        self.assertNotIn("route", m)                        # no driver.route_* columns
 
     def test_the_traffic_metrics_are_exact(self):
         self.run_script()
@@ -181,6 +192,7 @@ class DriveMetrics(unittest.TestCase):
         write([row_at(k) for k in range(101)])
         e = drive_metrics.metrics(d)["ego"]
         self.assertAlmostEqual(e["off_road_time_s"], 0.5)
+        self.assertAlmostEqual(e["on_road_fraction"], 9.6 / 10.1)  # 101 rows of 0.1 s, 5 of them off the road
         self.assertEqual(len(e["off_road_starts_s"]), 1)
         self.assertAlmostEqual(e["off_road_starts_s"][0], 2.0)
         self.assertAlmostEqual(e["route_left_min_m"], 4.0)   # -1 is not a distance
@@ -196,6 +208,49 @@ class DriveMetrics(unittest.TestCase):
         self.assertFalse(drive_metrics.metrics(d, route_end_window=3.0)["ego"]["stopped_at_route_end"])
         write([row_at(k) for k in range(101)])
         self.assertFalse(drive_metrics.metrics(d, route_end_window=3.0)["ego"]["stopped_at_route_end"])  # 4 m > 3
+
+    def test_the_route_completed_or_not(self):
+        # 60 s at 0.5 s on a route of 1500 m: progress 25 m/s from 0, three turns taken at 10, 20 and 30 s
+        d = pathlib.Path(self.tmp.name) / "route"
+        columns = ["time", "driver.route_length", "driver.route_progress", "driver.turns_done"]
+
+        def rows(end_progress):
+            return [[0.5 * k, 1500.0, min(12.5 * k, end_progress), min(k // 20, 3)] for k in range(121)]
+
+        write_csv(d, columns, rows(1480.0))                  # stops 20 m short: within the 30 m margin
+        rt = drive_metrics.metrics(d)["route"]
+        self.assertEqual(rt["length_m"], 1500.0)
+        self.assertEqual(rt["progress_m"], 1480.0)
+        self.assertAlmostEqual(rt["completion"], 1480.0 / 1500.0)
+        self.assertTrue(rt["completed"])
+        self.assertIsNone(rt["done_flag"])                  # no driver.route_done column
+        self.assertEqual(rt["turns_done"], 3)
+        md = drive_metrics.markdown(drive_metrics.metrics(d))
+        self.assertIn("| length / progress at the end | 1500 m / 1480 m (98.7 %) |", md)
+        self.assertIn("| completed (within 30 m of the end) | yes |", md)
+        self.assertIn("| turns taken | 3 |", md)
+        self.assertFalse(drive_metrics.metrics(d, route_complete_margin=10.0)["route"]["completed"])
+
+        write_csv(d, columns, rows(1400.0))                  # 100 m short
+        rt = drive_metrics.metrics(d)["route"]
+        self.assertFalse(rt["completed"])
+        self.assertAlmostEqual(rt["completion"], 1400.0 / 1500.0)
+        self.assertIn("| completed (within 30 m of the end) | no |", drive_metrics.markdown(drive_metrics.metrics(d)))
+
+        # the driver's own flag completes it however far the progress says it is; false at the end does not
+        write_csv(d, columns + ["driver.route_done"],
+                  [r + ["true" if k == 120 else "false"] for k, r in enumerate(rows(1400.0))])
+        rt = drive_metrics.metrics(d)["route"]
+        self.assertTrue(rt["completed"])
+        self.assertTrue(rt["done_flag"])
+        self.assertIn("yes (the driver says done)", drive_metrics.markdown(drive_metrics.metrics(d)))
+        write_csv(d, columns + ["driver.route_done"], [r + ["false"] for r in rows(1400.0)])
+        self.assertFalse(drive_metrics.metrics(d)["route"]["completed"])
+
+        # another name of the driver component
+        write_csv(d, ["time", "drv.route_length", "drv.route_progress"], [[0.0, 100.0, 0.0], [1.0, 100.0, 90.0]])
+        self.assertNotIn("route", drive_metrics.metrics(d))
+        self.assertTrue(drive_metrics.metrics(d, driver="drv")["route"]["completed"])
 
     def test_a_directory_without_results_is_an_error(self):
         r = subprocess.run([sys.executable, str(SCRIPT), str(pathlib.Path(self.tmp.name) / "nothing")],
