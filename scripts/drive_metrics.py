@@ -13,6 +13,15 @@ Reads RESULTS_DIR/results.csv (and summary.json when there is one) as `adas-cosi
            (driver.route_progress), the fraction done, whether it was completed (progress at least
            --route-complete-margin short of the length, or driver.route_done true in the last row), the turns taken
            (driver.turns_done in the last row);
+  path     the lateral offset from the route's path (driver.path_offset, m, left positive) while the ego moves
+           faster than 1 m/s (vehicle.speed) and is not changing lanes (driver.lane_changing 1, when there is that
+           column): RMS (time-weighted) and max |offset|, overall and per speed band (below 60 km/h, 60 to 100,
+           100 and more); and whether it oscillates with a growing amplitude (`growing`): the time at more than
+           20 m/s (again without lane changes) is cut into consecutive windows of 10 s of such time (a last,
+           shorter one left out) and the peak |offset| of each is taken; growing when there are at least three
+           windows, the mean of the last third of the peaks (at least one) exceeds that of the first third by more
+           than 50 % and by more than 0.1 m, and somewhere at least three consecutive windows have strictly
+           increasing peaks;
   traffic  teleports and collisions (the run's totals), peak and mean background vehicles, the mean speed of the
            background vehicles (traffic.mean_speed weighted by traffic.vehicles over time);
   run      status, simulated and wall time, real-time factor (summary.json).
@@ -160,6 +169,62 @@ def route_end_metrics(route_left, speed, time, window):
             "stopped_at_route_end": stopped, "route_end_stop_time_s": since, "route_end_window_m": window}
 
 
+SPEED_BANDS = (("below_60", 0.0, 60.0), ("60_100", 60.0, 100.0), ("above_100", 100.0, math.inf))  # km/h, [from, to)
+
+
+def offset_stats(rows):
+    """RMS (time-weighted) and max |offset| of (offset, duration) rows, and their time."""
+    t = sum(d for _, d in rows)
+    if not rows or t <= 0:
+        return {"rms_m": None, "max_m": None, "time_s": 0.0}
+    return {"rms_m": math.sqrt(sum(o * o * d for o, d in rows) / t), "max_m": max(abs(o) for o, _ in rows),
+            "time_s": float(t)}
+
+
+def path_metrics(offset, speed, changing, dt, min_speed=1.0):
+    """The offset from the route's path while moving faster than min_speed and not changing lanes (speed or
+    changing None: no such column, every row counts)."""
+    n = len(offset)
+    moving = [speed is None or abs(speed[k]) > min_speed for k in range(n)]
+    lane_change = [changing is not None and changing[k] != 0 for k in range(n)]
+    counted = [k for k in range(n) if moving[k] and not lane_change[k]]
+    out = offset_stats([(offset[k], dt[k]) for k in counted])
+    out = {"offset_rms_m": out["rms_m"], "offset_max_m": out["max_m"], "counted_time_s": out["time_s"],
+           "lane_change_time_s": float(sum(dt[k] for k in range(n) if moving[k] and lane_change[k])),
+           "min_speed_m_s": min_speed, "by_speed_km_h": {}}
+    if speed is not None:
+        for name, lo, hi in SPEED_BANDS:
+            out["by_speed_km_h"][name] = offset_stats([(offset[k], dt[k]) for k in counted
+                                                       if lo <= abs(speed[k]) * 3.6 < hi])
+    return out
+
+
+def oscillation_metrics(offset, speed, changing, dt, min_speed=20.0, window=10.0, growth=0.5, min_rise=0.1,
+                        rising_windows=3):
+    """Peaks of |offset| in consecutive windows of `window` seconds of the time above min_speed (lane changes
+    left out), and whether they grow (the module's docstring, "path")."""
+    peaks, acc, peak = [], 0.0, 0.0
+    for k, o in enumerate(offset):
+        if speed[k] <= min_speed or (changing is not None and changing[k] != 0):
+            continue
+        acc += dt[k]
+        peak = max(peak, abs(o))
+        if acc >= window * (1 - 1e-9):
+            peaks.append(peak)
+            acc, peak = 0.0, 0.0
+    n = len(peaks)
+    third = max(1, n // 3)
+    first = sum(peaks[:third]) / third if peaks else None
+    end = sum(peaks[-third:]) / third if peaks else None
+    run = best = 1 if peaks else 0
+    for a, b in zip(peaks, peaks[1:]):
+        run = run + 1 if b > a else 1
+        best = max(best, run)
+    growing = (n >= 3 and end > first * (1 + growth) and end - first > min_rise and best >= rising_windows)
+    return {"speed_above_m_s": min_speed, "window_s": window, "peaks_m": peaks, "first_peaks_mean_m": first,
+            "last_peaks_mean_m": end, "longest_rising_run": best, "growing": bool(growing)}
+
+
 def last(col):
     return col[-1] if col else None
 
@@ -179,7 +244,7 @@ def metrics(results_dir, traffic="traffic", vehicle="vehicle", gap_threshold=2.0
     names = ["time", T + "leader_gap", T + "tls_state", T + "tls_dist", T + "vehicles", T + "collisions",
              T + "teleports", T + "mean_speed", T + "ego_collisions", T + "route_left", V + "lane_d_left",
              V + "lane_d_right", V + "speed", V + "x", V + "y", V + "on_road", D + "route_length",
-             D + "route_progress", D + "route_done", D + "turns_done"]
+             D + "route_progress", D + "route_done", D + "turns_done", D + "path_offset", D + "lane_changing"]
     c = read_columns(csv_path, names)
     time = c["time"]
     dt = durations(time)
@@ -211,6 +276,12 @@ def metrics(results_dir, traffic="traffic", vehicle="vehicle", gap_threshold=2.0
     if any(D + n in c for n in ("route_length", "route_progress", "route_done", "turns_done")):
         out["route"] = route_metrics(c.get(D + "route_length", []), c.get(D + "route_progress", []),
                                      c.get(D + "route_done", []), c.get(D + "turns_done", []), route_complete_margin)
+
+    if D + "path_offset" in c:
+        speed, changing = c.get(V + "speed"), c.get(D + "lane_changing")
+        out["path"] = path_metrics(c[D + "path_offset"], speed, changing, dt)
+        if speed is not None:
+            out["path"]["oscillation"] = oscillation_metrics(c[D + "path_offset"], speed, changing, dt)
 
     tr = {"teleports": as_int(last(c.get(T + "teleports", []))),
           "collisions": as_int(last(c.get(T + "collisions", [])))}
@@ -264,9 +335,26 @@ def completed_text(rt):
     return "yes" + (" (the driver says done)" if rt.get("done_flag") else "")
 
 
+def offset_text(rms, peak, time):
+    if rms is None:
+        return "–"
+    return f"{fmt(rms, ' m')} / {fmt(peak, ' m')} over {fmt(time, ' s', 1)}"
+
+
+def oscillation_text(o):
+    if not o:
+        return "–"
+    if not o["peaks_m"]:
+        return "no window (never long enough above it)"
+    peaks = " ".join(f"{p:.2f}" for p in o["peaks_m"][:12]) + (" …" if len(o["peaks_m"]) > 12 else "")
+    return f"{'**growing**' if o['growing'] else 'not growing'}: peaks {peaks} m"
+
+
 def markdown(m):
     """metrics.md: tables of the ego, its route and the traffic, and the run's speed."""
     e, t, r, rt = m["ego"], m["traffic"], m.get("run", {}), m.get("route", {})
+    p = m.get("path", {})
+    band = p.get("by_speed_km_h", {})
     title = r.get("system") or pathlib.Path(m["results_dir"]).name
     lines = [f"# Drive metrics: {title}", "",
              f"{fmt(m['simulated_s'], ' s', 1)} simulated ({m['rows']} rows of results.csv)" +
@@ -294,16 +382,25 @@ def markdown(m):
              "", "| route | value |", "|---|---|",
              f"| length / progress at the end | {fmt(rt.get('length_m'), ' m', 0)} / "
              f"{fmt(rt.get('progress_m'), ' m', 0)} ({pct(rt.get('completion'))}) |",
-             f"| completed (within {fmt(rt.get('complete_margin_m'), ' m', 0)} of the end) | {completed_text(rt)} |",
+             "| completed" + (f" (within {fmt(rt['complete_margin_m'], ' m', 0)} of the end)" if rt else "")
+             + f" | {completed_text(rt)} |",
              f"| turns taken | {fmt(rt.get('turns_done'))} |",
-             "", "| traffic | value |", "|---|---|",
-             f"| background vehicles, peak | {fmt(t.get('peak_vehicles'))}"
-             + (f" (at {fmt(t.get('peak_vehicles_time_s'), ' s', 1)})" if t.get("peak_vehicles") is not None else "")
-             + " |",
-             f"| background vehicles, mean | {fmt(t.get('mean_vehicles'), '', 0)} |",
-             f"| mean speed of the background vehicles | {fmt(t.get('mean_speed_m_s'), ' m/s')} |",
-             f"| collisions | {fmt(t.get('collisions'))} |",
-             f"| teleports | {fmt(t.get('teleports'))} |", ""]
+             f"| offset from the path, RMS / max (moving, not changing lanes) | "
+             f"{offset_text(p.get('offset_rms_m'), p.get('offset_max_m'), p.get('counted_time_s'))} |"]
+    for name, label in (("below_60", "below 60 km/h"), ("60_100", "60–100 km/h"), ("above_100", "100 km/h and more")):
+        b = band.get(name, {})
+        lines.append(f"| … {label} | {offset_text(b.get('rms_m'), b.get('max_m'), b.get('time_s'))} |")
+    o = p.get("oscillation")
+    lines += [f"| oscillation above {fmt(o['speed_above_m_s'] if o else 20.0, ' m/s', 0)} "
+              f"({fmt(o['window_s'] if o else 10.0, ' s', 0)} windows) | {oscillation_text(o)} |",
+              "", "| traffic | value |", "|---|---|",
+              f"| background vehicles, peak | {fmt(t.get('peak_vehicles'))}"
+              + (f" (at {fmt(t.get('peak_vehicles_time_s'), ' s', 1)})" if t.get("peak_vehicles") is not None else "")
+              + " |",
+              f"| background vehicles, mean | {fmt(t.get('mean_vehicles'), '', 0)} |",
+              f"| mean speed of the background vehicles | {fmt(t.get('mean_speed_m_s'), ' m/s')} |",
+              f"| collisions | {fmt(t.get('collisions'))} |",
+              f"| teleports | {fmt(t.get('teleports'))} |", ""]
     return "\n".join(lines)
 
 

@@ -7,6 +7,7 @@ number of the report is known exactly.
 """
 import csv
 import json
+import math
 import pathlib
 import subprocess
 import sys
@@ -251,6 +252,88 @@ class DriveMetrics(unittest.TestCase):
         write_csv(d, ["time", "drv.route_length", "drv.route_progress"], [[0.0, 100.0, 0.0], [1.0, 100.0, 90.0]])
         self.assertNotIn("route", drive_metrics.metrics(d))
         self.assertTrue(drive_metrics.metrics(d, driver="drv")["route"]["completed"])
+
+    def test_the_offset_from_the_path(self):
+        # 100 s at 0.1 s: standing 5 s (offset 2 m, not counted), 30 s at 36 km/h (offset ±0.2 m), 30 s at
+        # 79.2 km/h (-0.3 m, once -0.5 m, and a lane change of 5 s at 3 m, not counted), 35 s at 108 km/h (0.1 m)
+        d = pathlib.Path(self.tmp.name) / "path"
+
+        def at(k):
+            if k < 50:
+                return 0.0, 2.0, 0
+            if k < 350:
+                return 10.0, 0.2 if k % 2 else -0.2, 0
+            if k < 650:
+                return (22.0, 3.0, 1) if 450 <= k < 500 else (22.0, -0.5 if k == 600 else -0.3, 0)
+            return 30.0, 0.1, 0
+        rows = [[round(0.1 * k, 10)] + list(at(k)) for k in range(1000)]
+        write_csv(d, ["time", "vehicle.speed", "driver.path_offset", "driver.lane_changing"], rows)
+        p = drive_metrics.metrics(d)["path"]
+        self.assertAlmostEqual(p["counted_time_s"], 90.0)
+        self.assertAlmostEqual(p["lane_change_time_s"], 5.0)
+        self.assertAlmostEqual(p["offset_rms_m"], math.sqrt((300 * 0.04 + 249 * 0.09 + 0.25 + 350 * 0.01) / 900))
+        self.assertAlmostEqual(p["offset_max_m"], 0.5)
+        b = p["by_speed_km_h"]
+        self.assertAlmostEqual(b["below_60"]["rms_m"], 0.2)
+        self.assertAlmostEqual(b["below_60"]["max_m"], 0.2)
+        self.assertAlmostEqual(b["below_60"]["time_s"], 30.0)
+        self.assertAlmostEqual(b["60_100"]["rms_m"], math.sqrt((249 * 0.09 + 0.25) / 250))
+        self.assertAlmostEqual(b["60_100"]["max_m"], 0.5)
+        self.assertAlmostEqual(b["60_100"]["time_s"], 25.0)
+        self.assertAlmostEqual(b["above_100"]["rms_m"], 0.1)
+        self.assertAlmostEqual(b["above_100"]["time_s"], 35.0)
+        md = drive_metrics.markdown(drive_metrics.metrics(d))
+        self.assertIn("| … below 60 km/h | 0.20 m / 0.20 m over 30.0 s |", md)
+        self.assertIn("| … 100 km/h and more | 0.10 m / 0.10 m over 35.0 s |", md)
+        # without the lane-change column the lane change counts
+        write_csv(d, ["time", "vehicle.speed", "driver.path_offset"], [r[:3] for r in rows])
+        p = drive_metrics.metrics(d)["path"]
+        self.assertAlmostEqual(p["offset_max_m"], 3.0)
+        self.assertAlmostEqual(p["counted_time_s"], 95.0)
+        self.assertEqual(p["lane_change_time_s"], 0.0)
+
+    def oscillation(self, amplitude, speed=25.0, seconds=60):
+        """The oscillation report of a weave of period 4 s with the given amplitude (a function of time)."""
+        d = pathlib.Path(self.tmp.name) / "weave"
+        rows = []
+        for k in range(10 * seconds):
+            t = round(0.1 * k, 10)
+            rows.append([t, speed, amplitude(t) * math.sin(2 * math.pi * t / 4.0)])
+        write_csv(d, ["time", "vehicle.speed", "driver.path_offset"], rows)
+        return drive_metrics.metrics(d)["path"]["oscillation"]
+
+    def test_a_growing_oscillation(self):
+        o = self.oscillation(lambda t: 0.05 * math.exp(t / 20.0))
+        self.assertEqual(len(o["peaks_m"]), 6)              # 60 s in windows of 10 s
+        # the peak of each window is the crest at 9 s into it
+        for i, peak in enumerate(o["peaks_m"]):
+            self.assertAlmostEqual(peak, 0.05 * math.exp((10 * i + 9) / 20.0), places=6)
+        self.assertEqual(o["longest_rising_run"], 6)
+        self.assertTrue(o["growing"])
+        self.assertIn("**growing**: peaks 0.08 0.13 0.21 0.35 0.58 0.96 m", drive_metrics.markdown(
+            drive_metrics.metrics(pathlib.Path(self.tmp.name) / "weave")))
+
+    def test_a_steady_oscillation_and_what_else_does_not_grow(self):
+        o = self.oscillation(lambda t: 0.3)
+        self.assertEqual(len(o["peaks_m"]), 6)
+        for peak in o["peaks_m"]:
+            self.assertAlmostEqual(peak, 0.3, places=6)
+        self.assertFalse(o["growing"])
+        # a step from 0.1 m to 0.4 m grows by 300 % but rises over two windows only
+        o = self.oscillation(lambda t: 0.1 if t < 30 else 0.4)
+        self.assertGreater(o["last_peaks_mean_m"], 1.5 * o["first_peaks_mean_m"])
+        self.assertEqual(o["longest_rising_run"], 2)
+        self.assertFalse(o["growing"])
+        # growing by 400 %, steadily, but only from 0.01 to 0.05 m: less than 0.1 m
+        o = self.oscillation(lambda t: 0.01 * math.exp(t / 37.0))
+        self.assertEqual(o["longest_rising_run"], 6)
+        self.assertFalse(o["growing"])
+        # at 20 m/s or less there is no window
+        o = self.oscillation(lambda t: 0.05 * math.exp(t / 20.0), speed=20.0)
+        self.assertEqual(o["peaks_m"], [])
+        self.assertFalse(o["growing"])
+        # 59 s: the last 9 s are no window
+        self.assertEqual(len(self.oscillation(lambda t: 0.3, seconds=59)["peaks_m"]), 5)
 
     def test_a_directory_without_results_is_an_error(self):
         r = subprocess.run([sys.executable, str(SCRIPT), str(pathlib.Path(self.tmp.name) / "nothing")],
