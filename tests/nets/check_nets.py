@@ -4,15 +4,15 @@
     /usr/bin/python3 tests/nets/check_nets.py NET [--min-length 1000] [--min-turns 3] [--vclass passenger]
         [--from-type T] [--to-type T] [--via-type T] [--via-edge E]... [--no-duarouter] [--keep DIR]
 
-A route is a fastest path (Dijkstra on free-flow travel time, length / speed limit, as duarouter weighs edges)
-between two edges that a passenger car may use, over connections whose lanes it may use. A turn is a connection
-whose direction is l, r, L or R (left, right, partly left, partly right; not s or t) at a junction where the
-edge before it has more than one successor: bends of a road through a node without a choice are not turns.
-A route passes no junction twice. Every pair of edges is tried; the shortest route with at least --min-length metres and --min-turns turns (and
-an edge of each --from-type / --to-type / --via-type / --via-edge where given; types match as substrings, e.g.
-highway.motorway_link) is printed. Then duarouter routes a trip between its first and last edge; the check
-passes when the route duarouter writes meets the same conditions. Exit status 0 when it does, 1 when no route
-qualifies or duarouter's does not.
+A route is a fastest path (Dijkstra on free-flow travel time, length / speed limit: duarouter's weights but for its
+junction costs) between two edges that a passenger car may use, over connections whose lanes it may use. A turn is a
+connection whose direction is l, r, L or R (left, right, partly left, partly right; not s or t) at a junction where
+the edge before it has more than one successor: bends of a road through a node without a choice are not turns. A
+route passes no junction twice. Every pair of edges is tried; the shortest route with at least --min-length metres
+and --min-turns turns (and an edge of each --from-type / --to-type / --via-type / --via-edge where given; types
+match as substrings, e.g. highway.motorway_link) is printed. Then duarouter routes a trip between its first and last
+edge; the check passes when the route duarouter writes meets the same conditions. Exit status 0 when it does, 1 when
+no route qualifies or duarouter's does not.
 
 Needs SUMO_HOME (default /usr/share/sumo) for sumolib and duarouter on the PATH.
 """
