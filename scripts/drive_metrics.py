@@ -10,7 +10,7 @@ Reads RESULTS_DIR/results.csv (and summary.json when there is one) as `adas-cosi
            light, and tls_state was 3 just before), collisions (traffic.ego_collisions), distance, speeds, time off
            the road and the fraction of the time on it (vehicle.on_road);
   route    the driver's route: its length (driver.route_length), the progress along it in the last row
-           (driver.route_progress), the fraction done, whether it was completed (progress at least
+           (driver.route_progress), the fraction done, whether it was completed (progress at most
            --route-complete-margin short of the length, or driver.route_done true in the last row), the turns taken
            (driver.turns_done in the last row);
   path     the lateral offset from the route's path (driver.path_offset, m, left positive) while the ego moves
@@ -31,12 +31,28 @@ RESULTS_DIR/metrics.md unless --json / --md name other files; prints the markdow
 
   scripts/drive_metrics.py RESULTS_DIR [--json OUT] [--md OUT] [--traffic traffic] [--vehicle vehicle]
                            [--driver driver] [--route-end-window 20] [--route-complete-margin 30]
+                           [--check CHECK]...
+
+Checks (for end-to-end tests): each --check is a metric's name, alone for a yes/no metric that must be yes, or
+followed by <=, <, >=, > or == and a number; e.g.
+  --check route_completed --check 'max_offset<=0.5' --check 'rms_offset<=0.25' --check 'off_road_s<=0'
+  --check 'red_light_violations<=0' --check 'ego_collisions<=0' --check not_growing
+A metric the run did not measure (its columns are not in results.csv) fails its check. The exit status is 1 when a
+check fails, each failure printed to stderr as "results.csv: check failed: NAME = VALUE, wanted OP THRESHOLD";
+the checks and their results are in metrics.json ("checks") and metrics.md. Names:
+  yes/no   route_completed, not_growing (the path offset's oscillation), stopped_at_route_end
+  numbers  completion (0..1), turns_done, rms_offset, max_offset [m], rms_offset_below_60, max_offset_below_60,
+           rms_offset_60_100, max_offset_60_100, rms_offset_above_100, max_offset_above_100 [m, by km/h],
+           off_road_s, on_road_fraction, red_light_violations, ego_collisions, lane_departures, min_gap [m],
+           distance [m], teleports
 """
 import argparse
 import csv
 import json
 import math
+import operator
 import pathlib
+import re
 import sys
 
 RED = 3
@@ -404,6 +420,84 @@ def markdown(m):
     return "\n".join(lines)
 
 
+# --check: the metrics a check can name, where metrics.json has them, and whether they are yes/no
+CHECKS = {
+    "route_completed": (("route", "completed"), "bool"),
+    "not_growing": (("path", "oscillation", "growing"), "not"),
+    "stopped_at_route_end": (("ego", "stopped_at_route_end"), "bool"),
+    "completion": (("route", "completion"), "number"),
+    "turns_done": (("route", "turns_done"), "number"),
+    "rms_offset": (("path", "offset_rms_m"), "number"),
+    "max_offset": (("path", "offset_max_m"), "number"),
+    "off_road_s": (("ego", "off_road_time_s"), "number"),
+    "on_road_fraction": (("ego", "on_road_fraction"), "number"),
+    "red_light_violations": (("ego", "red_light_violations"), "number"),
+    "ego_collisions": (("ego", "collisions"), "number"),
+    "lane_departures": (("ego", "lane_departures"), "number"),
+    "min_gap": (("ego", "min_gap_m"), "number"),
+    "distance": (("ego", "distance_m"), "number"),
+    "teleports": (("traffic", "teleports"), "number"),
+}
+for _band, _, _ in SPEED_BANDS:
+    CHECKS[f"rms_offset_{_band}"] = (("path", "by_speed_km_h", _band, "rms_m"), "number")
+    CHECKS[f"max_offset_{_band}"] = (("path", "by_speed_km_h", _band, "max_m"), "number")
+OPS = {"<=": operator.le, "<": operator.lt, ">=": operator.ge, ">": operator.gt, "==": operator.eq}
+
+
+def parse_check(text):
+    """'max_offset<=0.5' -> (text, 'max_offset', '<=', 0.5); 'route_completed' -> (text, name, None, None)."""
+    mt = re.fullmatch(r"\s*([a-z0-9_]+)\s*(?:(<=|>=|==|<|>)\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?))?\s*",
+                      text)
+    if not mt:
+        raise argparse.ArgumentTypeError(f"'{text}': not NAME or NAME<=NUMBER (<, >=, >, == too)")
+    name, op, value = mt.group(1), mt.group(2), mt.group(3)
+    if name not in CHECKS:
+        raise argparse.ArgumentTypeError(f"'{text}': no metric {name} (one of {', '.join(CHECKS)})")
+    kind = CHECKS[name][1]
+    if kind == "number" and op is None:
+        raise argparse.ArgumentTypeError(f"'{text}': {name} is a number: give a threshold, e.g. {name}<=0")
+    if kind != "number" and op is not None:
+        raise argparse.ArgumentTypeError(f"'{text}': {name} is yes/no: name it alone")
+    return text.strip(), name, op, None if value is None else float(value)
+
+
+def check_value(m, name):
+    """The value a check compares: a number, True/False, or None when the run did not measure it."""
+    path, kind = CHECKS[name]
+    v = m
+    for key in path:
+        v = v.get(key) if isinstance(v, dict) else None
+    if v is None or kind == "number":
+        return v
+    return (not v) if kind == "not" else bool(v)
+
+
+def run_checks(m, checks):
+    """Each check's value and whether it passed."""
+    out = []
+    for text, name, op, threshold in checks:
+        v = check_value(m, name)
+        passed = v is True if op is None else v is not None and OPS[op](v, threshold)
+        out.append({"check": text, "metric": name, "value": v,
+                    "wanted": "yes" if op is None else f"{op} {threshold:g}", "passed": bool(passed)})
+    return out
+
+
+def check_text(c):
+    v = c["value"]
+    shown = ("not measured (no such columns in results.csv)" if v is None else ("yes" if v else "no")
+             if isinstance(v, bool) else f"{v:g}" if isinstance(v, (int, float)) else str(v))
+    return f"{c['metric']} = {shown}, wanted {c['wanted']}"
+
+
+def checks_markdown(checks):
+    if not checks:
+        return ""
+    lines = ["| check | result |", "|---|---|"]
+    lines += [f"| `{c['check']}` | {'pass' if c['passed'] else '**FAIL**'}: {check_text(c)} |" for c in checks]
+    return "\n".join(lines) + "\n"
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("results_dir", help="the --out directory of an adas-cosim run (results.csv, summary.json)")
@@ -421,17 +515,25 @@ def main(argv=None):
                     help="standing at most this before the end of the route counts as stopped at its end [m]")
     ap.add_argument("--route-complete-margin", type=float, default=30.0,
                     help="progress at most this short of the route's length counts as completed [m]")
+    ap.add_argument("--check", action="append", type=parse_check, default=[], metavar="CHECK",
+                    help="NAME (yes/no metrics) or NAME<=NUMBER (<, >=, >, ==): fail (exit 1) unless it holds; "
+                         "repeatable; the names are listed above")
     args = ap.parse_args(argv)
     m = metrics(args.results_dir, args.traffic, args.vehicle, args.gap_threshold, args.half_width,
                 args.stop_line_window, args.route_end_window, args.driver, args.route_complete_margin)
     d = pathlib.Path(args.results_dir)
     json_path = pathlib.Path(args.json) if args.json else d / "metrics.json"
     md_path = pathlib.Path(args.md) if args.md else d / "metrics.md"
+    if args.check:
+        m["checks"] = run_checks(m, args.check)
     json_path.write_text(json.dumps(m, indent=2) + "\n")
-    text = markdown(m)
+    text = markdown(m) + ("\n" + checks_markdown(m["checks"]) if args.check else "")
     md_path.write_text(text)
     print(text, end="")
-    return 0
+    failed = [c for c in m.get("checks", []) if not c["passed"]]
+    for c in failed:
+        print(f"{d / 'results.csv'}: check failed: {check_text(c)}", file=sys.stderr)
+    return 1 if failed else 0
 
 
 if __name__ == "__main__":

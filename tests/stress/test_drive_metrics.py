@@ -335,6 +335,74 @@ class DriveMetrics(unittest.TestCase):
         # 59 s: the last 9 s are no window
         self.assertEqual(len(self.oscillation(lambda t: 0.3, seconds=59)["peaks_m"]), 5)
 
+    def checked_run(self, progress=1500.0, collisions=0, growing=False):
+        """60 s at 25 m/s on the road along a route of 1500 m, weaving (period 4 s) 0.3 m or growing to 1 m."""
+        d = pathlib.Path(self.tmp.name) / "checked"
+        rows = []
+        for k in range(600):
+            t = round(0.1 * k, 10)
+            amplitude = 0.05 * math.exp(t / 20.0) if growing else 0.3
+            rows.append([t, 25.0, "true", collisions if t >= 30 else 0, -1.0, 0, 1500.0, progress * k / 599,
+                         amplitude * math.sin(2 * math.pi * t / 4.0)])
+        write_csv(d, ["time", "vehicle.speed", "vehicle.on_road", "traffic.ego_collisions", "traffic.tls_dist",
+                      "traffic.tls_state", "driver.route_length", "driver.route_progress", "driver.path_offset"],
+                  rows)
+        return d
+
+    E2E_CHECKS = ["route_completed", "max_offset<=0.5", "rms_offset<=0.25", "off_road_s<=0",
+                  "red_light_violations<=0", "ego_collisions<=0", "not_growing"]
+
+    def run_checks(self, d, checks):
+        args = [x for c in checks for x in ("--check", c)]
+        return subprocess.run([sys.executable, str(SCRIPT), str(d), *args], capture_output=True, text=True)
+
+    def test_checks_that_pass(self):
+        d = self.checked_run()
+        r = self.run_checks(d, self.E2E_CHECKS + ["completion>=0.99"])
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertEqual(r.stderr, "")
+        checks = json.loads((d / "metrics.json").read_text())["checks"]
+        self.assertEqual([c["check"] for c in checks], self.E2E_CHECKS + ["completion>=0.99"])
+        self.assertTrue(all(c["passed"] for c in checks))
+        rms = next(c for c in checks if c["metric"] == "rms_offset")
+        self.assertAlmostEqual(rms["value"], 0.3 / math.sqrt(2), places=3)   # a sine's RMS
+        self.assertEqual(rms["wanted"], "<= 0.25")
+        self.assertIn("| `max_offset<=0.5` | pass: max_offset = 0.3, wanted <= 0.5 |", r.stdout)
+        self.assertIn("| `route_completed` | pass: route_completed = yes, wanted yes |", r.stdout)
+
+    def test_checks_that_fail_are_listed(self):
+        d = self.checked_run(progress=1000.0, collisions=1, growing=True)
+        r = self.run_checks(d, self.E2E_CHECKS + ["lane_departures<=0", "max_offset<0.96", "max_offset>0.9"])
+        self.assertEqual(r.returncode, 1)
+        csv_path = d / "results.csv"
+        failed = r.stderr.splitlines()
+        self.assertEqual(failed, [
+            f"{csv_path}: check failed: route_completed = no, wanted yes",
+            f"{csv_path}: check failed: max_offset = {0.05 * math.exp(59 / 20.0):g}, wanted <= 0.5",
+            f"{csv_path}: check failed: rms_offset = "
+            f"{json.loads((d / 'metrics.json').read_text())['path']['offset_rms_m']:g}, wanted <= 0.25",
+            f"{csv_path}: check failed: ego_collisions = 1, wanted <= 0",
+            f"{csv_path}: check failed: not_growing = no, wanted yes",
+            f"{csv_path}: check failed: lane_departures = not measured (no such columns in results.csv), "
+            "wanted <= 0"])
+        checks = {c["check"]: c for c in json.loads((d / "metrics.json").read_text())["checks"]}
+        self.assertTrue(checks["off_road_s<=0"]["passed"])
+        self.assertTrue(checks["red_light_violations<=0"]["passed"])
+        self.assertTrue(checks["max_offset<0.96"]["passed"])       # 0.956
+        self.assertTrue(checks["max_offset>0.9"]["passed"])
+        self.assertIn("| `not_growing` | **FAIL**: not_growing = no, wanted yes |", r.stdout)
+        # the metrics are written all the same
+        self.assertFalse(json.loads((d / "metrics.json").read_text())["route"]["completed"])
+
+    def test_a_check_that_does_not_parse_is_a_usage_error(self):
+        d = self.checked_run()
+        for bad, said in (("max_offset", "is a number: give a threshold"), ("route_completed<=1", "is yes/no"),
+                          ("offset<=1", "no metric offset"), ("max_offset=<1", "not NAME or NAME<=NUMBER")):
+            r = self.run_checks(d, [bad])
+            self.assertEqual(r.returncode, 2, bad)
+            self.assertIn(said, r.stderr)
+        self.assertEqual(self.run_checks(d, [" max_offset <= 5e-1 "]).returncode, 0)
+
     def test_a_directory_without_results_is_an_error(self):
         r = subprocess.run([sys.executable, str(SCRIPT), str(pathlib.Path(self.tmp.name) / "nothing")],
                            capture_output=True, text=True)
