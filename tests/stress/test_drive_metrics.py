@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """scripts/drive_metrics.py on a small synthetic results.csv written here: 20 s at 0.1 s with known gap minima, one
 lane departure, three stop-line crossings (green, red, yellow), an ego collision and known traffic counts, so every
-number of the report is known exactly.
+number of the report is known exactly; and smaller runs for the route (completed or not), the offset from the path,
+its oscillation (growing or not) and --check.
 
     /usr/bin/python3 tests/stress/test_drive_metrics.py [-v]
 """
