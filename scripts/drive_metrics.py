@@ -7,7 +7,21 @@ Reads RESULTS_DIR/results.csv (and summary.json when there is one) as `adas-cosi
            lane departures (a seen lane line nearer than --half-width to the measuring point, from
            vehicle.lane_d_left/right: count and total time), red-light violations (the stop line crossed while the
            light was red: tls_dist goes from at most --stop-line-window metres to none (-1) or jumps up to the next
-           light, and tls_state was 3 just before), collisions (traffic.ego_collisions), distance, speeds;
+           light, and tls_state was 3 just before), collisions (traffic.ego_collisions), distance, speeds, time off
+           the road and the fraction of the time on it (vehicle.on_road);
+  route    the driver's route: its length (driver.route_length), the progress along it in the last row
+           (driver.route_progress), the fraction done, whether it was completed (progress at most
+           --route-complete-margin short of the length, or driver.route_done true in the last row), the turns taken
+           (driver.turns_done in the last row);
+  path     the lateral offset from the route's path (driver.path_offset, m, left positive) while the ego moves
+           faster than 1 m/s (vehicle.speed) and is not changing lanes (driver.lane_changing 1, when there is that
+           column): RMS (time-weighted) and max |offset|, overall and per speed band (below 60 km/h, 60 to 100,
+           100 and more); and whether it oscillates with a growing amplitude (`growing`): the time at more than
+           20 m/s (again without lane changes) is cut into consecutive windows of 10 s of such time (a last,
+           shorter one left out) and the peak |offset| of each is taken; growing when there are at least three
+           windows, the mean of the last third of the peaks (at least one) exceeds that of the first third by more
+           than 50 % and by more than 0.1 m, and somewhere at least three consecutive windows have strictly
+           increasing peaks;
   traffic  teleports and collisions (the run's totals), peak and mean background vehicles, the mean speed of the
            background vehicles (traffic.mean_speed weighted by traffic.vehicles over time);
   run      status, simulated and wall time, real-time factor (summary.json).
@@ -16,13 +30,29 @@ Each row of results.csv stands for the time until the next row. Writes RESULTS_D
 RESULTS_DIR/metrics.md unless --json / --md name other files; prints the markdown.
 
   scripts/drive_metrics.py RESULTS_DIR [--json OUT] [--md OUT] [--traffic traffic] [--vehicle vehicle]
-                           [--route-end-window 20]
+                           [--driver driver] [--route-end-window 20] [--route-complete-margin 30]
+                           [--check CHECK]...
+
+Checks (for end-to-end tests): each --check is a metric's name, alone for a yes/no metric that must be yes, or
+followed by <=, <, >=, > or == and a number; e.g.
+  --check route_completed --check 'max_offset<=0.5' --check 'rms_offset<=0.25' --check 'off_road_s<=0'
+  --check 'red_light_violations<=0' --check 'ego_collisions<=0' --check not_growing
+A metric the run did not measure (its columns are not in results.csv) fails its check. The exit status is 1 when a
+check fails, each failure printed to stderr as "results.csv: check failed: NAME = VALUE, wanted OP THRESHOLD";
+the checks and their results are in metrics.json ("checks") and metrics.md. Names:
+  yes/no   route_completed, not_growing (the path offset's oscillation), stopped_at_route_end
+  numbers  completion (0..1), turns_done, rms_offset, max_offset [m], rms_offset_below_60, max_offset_below_60,
+           rms_offset_60_100, max_offset_60_100, rms_offset_above_100, max_offset_above_100 [m, by km/h],
+           off_road_s, on_road_fraction, red_light_violations, ego_collisions, lane_departures, min_gap [m],
+           distance [m], teleports
 """
 import argparse
 import csv
 import json
 import math
+import operator
 import pathlib
+import re
 import sys
 
 RED = 3
@@ -120,7 +150,21 @@ def red_light_metrics(tls_dist, tls_state, time, window):
 
 def off_road_metrics(on_road, time, dt):
     runs = intervals([v == 0 for v in on_road], time, dt)
-    return {"off_road_time_s": float(sum(d for _, d in runs)), "off_road_starts_s": [t for t, _ in runs]}
+    total = sum(dt)
+    on = sum(d for v, d in zip(on_road, dt) if v != 0)
+    return {"off_road_time_s": float(sum(d for _, d in runs)), "off_road_starts_s": [t for t, _ in runs],
+            "on_road_fraction": on / total if total > 0 else (1.0 if on_road and on_road[0] != 0 else 0.0)}
+
+
+def route_metrics(length, progress, done, turns, margin):
+    """The route as the driver reports it in the last row (columns that are missing are None): completed when the
+    progress is at least `margin` short of the length, or when the driver says it is done."""
+    L, P, D = last(length), last(progress), last(done)
+    by_progress = L is not None and P is not None and P >= L - margin
+    completed = None if L is None and D is None else bool(by_progress or (D is not None and D != 0))
+    return {"length_m": L, "progress_m": P, "completion": P / L if L and P is not None and L > 0 else None,
+            "completed": completed, "done_flag": None if D is None else D != 0, "turns_done": as_int(last(turns)),
+            "complete_margin_m": margin}
 
 
 def route_end_metrics(route_left, speed, time, window):
@@ -141,6 +185,62 @@ def route_end_metrics(route_left, speed, time, window):
             "stopped_at_route_end": stopped, "route_end_stop_time_s": since, "route_end_window_m": window}
 
 
+SPEED_BANDS = (("below_60", 0.0, 60.0), ("60_100", 60.0, 100.0), ("above_100", 100.0, math.inf))  # km/h, [from, to)
+
+
+def offset_stats(rows):
+    """RMS (time-weighted) and max |offset| of (offset, duration) rows, and their time."""
+    t = sum(d for _, d in rows)
+    if not rows or t <= 0:
+        return {"rms_m": None, "max_m": None, "time_s": 0.0}
+    return {"rms_m": math.sqrt(sum(o * o * d for o, d in rows) / t), "max_m": max(abs(o) for o, _ in rows),
+            "time_s": float(t)}
+
+
+def path_metrics(offset, speed, changing, dt, min_speed=1.0):
+    """The offset from the route's path while moving faster than min_speed and not changing lanes (speed or
+    changing None: no such column, every row counts)."""
+    n = len(offset)
+    moving = [speed is None or abs(speed[k]) > min_speed for k in range(n)]
+    lane_change = [changing is not None and changing[k] != 0 for k in range(n)]
+    counted = [k for k in range(n) if moving[k] and not lane_change[k]]
+    out = offset_stats([(offset[k], dt[k]) for k in counted])
+    out = {"offset_rms_m": out["rms_m"], "offset_max_m": out["max_m"], "counted_time_s": out["time_s"],
+           "lane_change_time_s": float(sum(dt[k] for k in range(n) if moving[k] and lane_change[k])),
+           "min_speed_m_s": min_speed, "by_speed_km_h": {}}
+    if speed is not None:
+        for name, lo, hi in SPEED_BANDS:
+            out["by_speed_km_h"][name] = offset_stats([(offset[k], dt[k]) for k in counted
+                                                       if lo <= abs(speed[k]) * 3.6 < hi])
+    return out
+
+
+def oscillation_metrics(offset, speed, changing, dt, min_speed=20.0, window=10.0, growth=0.5, min_rise=0.1,
+                        rising_windows=3):
+    """Peaks of |offset| in consecutive windows of `window` seconds of the time above min_speed (lane changes
+    left out), and whether they grow (the module's docstring, "path")."""
+    peaks, acc, peak = [], 0.0, 0.0
+    for k, o in enumerate(offset):
+        if speed[k] <= min_speed or (changing is not None and changing[k] != 0):
+            continue
+        acc += dt[k]
+        peak = max(peak, abs(o))
+        if acc >= window * (1 - 1e-9):
+            peaks.append(peak)
+            acc, peak = 0.0, 0.0
+    n = len(peaks)
+    third = max(1, n // 3)
+    first = sum(peaks[:third]) / third if peaks else None
+    end = sum(peaks[-third:]) / third if peaks else None
+    run = best = 1 if peaks else 0
+    for a, b in zip(peaks, peaks[1:]):
+        run = run + 1 if b > a else 1
+        best = max(best, run)
+    growing = (n >= 3 and end > first * (1 + growth) and end - first > min_rise and best >= rising_windows)
+    return {"speed_above_m_s": min_speed, "window_s": window, "peaks_m": peaks, "first_peaks_mean_m": first,
+            "last_peaks_mean_m": end, "longest_rising_run": best, "growing": bool(growing)}
+
+
 def last(col):
     return col[-1] if col else None
 
@@ -150,16 +250,17 @@ def as_int(v):
 
 
 def metrics(results_dir, traffic="traffic", vehicle="vehicle", gap_threshold=2.0, half_width=0.9,
-            stop_line_window=5.0, route_end_window=20.0):
+            stop_line_window=5.0, route_end_window=20.0, driver="driver", route_complete_margin=30.0):
     """The report of one results directory as a dict (what metrics.json holds)."""
     results_dir = pathlib.Path(results_dir)
     csv_path = results_dir / "results.csv"
     if not csv_path.exists():
         raise SystemExit(f"{csv_path}: not found (give the --out directory of an adas-cosim run)")
-    T, V = traffic + ".", vehicle + "."
+    T, V, D = traffic + ".", vehicle + ".", driver + "."
     names = ["time", T + "leader_gap", T + "tls_state", T + "tls_dist", T + "vehicles", T + "collisions",
              T + "teleports", T + "mean_speed", T + "ego_collisions", T + "route_left", V + "lane_d_left",
-             V + "lane_d_right", V + "speed", V + "x", V + "y", V + "on_road"]
+             V + "lane_d_right", V + "speed", V + "x", V + "y", V + "on_road", D + "route_length",
+             D + "route_progress", D + "route_done", D + "turns_done", D + "path_offset", D + "lane_changing"]
     c = read_columns(csv_path, names)
     time = c["time"]
     dt = durations(time)
@@ -187,6 +288,16 @@ def metrics(results_dir, traffic="traffic", vehicle="vehicle", gap_threshold=2.0
         xs, ys = c[V + "x"], c[V + "y"]
         ego["distance_m"] = sum(math.hypot(xs[i + 1] - xs[i], ys[i + 1] - ys[i]) for i in range(len(xs) - 1))
     out["ego"] = ego
+
+    if any(D + n in c for n in ("route_length", "route_progress", "route_done", "turns_done")):
+        out["route"] = route_metrics(c.get(D + "route_length", []), c.get(D + "route_progress", []),
+                                     c.get(D + "route_done", []), c.get(D + "turns_done", []), route_complete_margin)
+
+    if D + "path_offset" in c:
+        speed, changing = c.get(V + "speed"), c.get(D + "lane_changing")
+        out["path"] = path_metrics(c[D + "path_offset"], speed, changing, dt)
+        if speed is not None:
+            out["path"]["oscillation"] = oscillation_metrics(c[D + "path_offset"], speed, changing, dt)
 
     tr = {"teleports": as_int(last(c.get(T + "teleports", []))),
           "collisions": as_int(last(c.get(T + "collisions", [])))}
@@ -228,9 +339,38 @@ def route_end_text(e):
     return f"yes, {fmt(e['route_left_end_m'], ' m', 1)} before it since {fmt(e['route_end_stop_time_s'], ' s', 1)}"
 
 
+def pct(v):
+    return "–" if v is None else f"{100 * v:.1f} %"
+
+
+def completed_text(rt):
+    if rt.get("completed") is None:
+        return "–"
+    if not rt["completed"]:
+        return "no"
+    return "yes" + (" (the driver says done)" if rt.get("done_flag") else "")
+
+
+def offset_text(rms, peak, time):
+    if rms is None:
+        return "–"
+    return f"{fmt(rms, ' m')} / {fmt(peak, ' m')} over {fmt(time, ' s', 1)}"
+
+
+def oscillation_text(o):
+    if not o:
+        return "–"
+    if not o["peaks_m"]:
+        return "no window (never long enough above it)"
+    peaks = " ".join(f"{p:.2f}" for p in o["peaks_m"][:12]) + (" …" if len(o["peaks_m"]) > 12 else "")
+    return f"{'**growing**' if o['growing'] else 'not growing'}: peaks {peaks} m"
+
+
 def markdown(m):
-    """metrics.md: two tables, the ego's and the traffic's, and the run's speed."""
-    e, t, r = m["ego"], m["traffic"], m.get("run", {})
+    """metrics.md: tables of the ego, its route and the traffic, and the run's speed."""
+    e, t, r, rt = m["ego"], m["traffic"], m.get("run", {}), m.get("route", {})
+    p = m.get("path", {})
+    band = p.get("by_speed_km_h", {})
     title = r.get("system") or pathlib.Path(m["results_dir"]).name
     lines = [f"# Drive metrics: {title}", "",
              f"{fmt(m['simulated_s'], ' s', 1)} simulated ({m['rows']} rows of results.csv)" +
@@ -250,19 +390,112 @@ def markdown(m):
                 " (at " + ", ".join(fmt(x, " s", 1) for x in e["red_light_violation_times_s"]) + ")") + " |",
              f"| collisions of the ego | {fmt(e.get('collisions'))} |",
              f"| time off the road | {fmt(e.get('off_road_time_s'), ' s')} |",
+             f"| time on the road | {pct(e.get('on_road_fraction'))} |",
              f"| least distance to the end of the route | {fmt(e.get('route_left_min_m'), ' m')} |",
              f"| stopped at the end of the route | {route_end_text(e)} |",
              f"| distance driven | {fmt(e.get('distance_m'), ' m', 0)} |",
              f"| mean / max speed | {fmt(e.get('mean_speed_m_s'), ' m/s')} / {fmt(e.get('max_speed_m_s'), ' m/s')} |",
-             "", "| traffic | value |", "|---|---|",
-             f"| background vehicles, peak | {fmt(t.get('peak_vehicles'))}"
-             + (f" (at {fmt(t.get('peak_vehicles_time_s'), ' s', 1)})" if t.get("peak_vehicles") is not None else "")
-             + " |",
-             f"| background vehicles, mean | {fmt(t.get('mean_vehicles'), '', 0)} |",
-             f"| mean speed of the background vehicles | {fmt(t.get('mean_speed_m_s'), ' m/s')} |",
-             f"| collisions | {fmt(t.get('collisions'))} |",
-             f"| teleports | {fmt(t.get('teleports'))} |", ""]
+             "", "| route | value |", "|---|---|",
+             f"| length / progress at the end | {fmt(rt.get('length_m'), ' m', 0)} / "
+             f"{fmt(rt.get('progress_m'), ' m', 0)} ({pct(rt.get('completion'))}) |",
+             "| completed" + (f" (within {fmt(rt['complete_margin_m'], ' m', 0)} of the end)" if rt else "")
+             + f" | {completed_text(rt)} |",
+             f"| turns taken | {fmt(rt.get('turns_done'))} |",
+             f"| offset from the path, RMS / max (moving, not changing lanes) | "
+             f"{offset_text(p.get('offset_rms_m'), p.get('offset_max_m'), p.get('counted_time_s'))} |"]
+    for name, label in (("below_60", "below 60 km/h"), ("60_100", "60–100 km/h"), ("above_100", "100 km/h and more")):
+        b = band.get(name, {})
+        lines.append(f"| … {label} | {offset_text(b.get('rms_m'), b.get('max_m'), b.get('time_s'))} |")
+    o = p.get("oscillation")
+    lines += [f"| oscillation above {fmt(o['speed_above_m_s'] if o else 20.0, ' m/s', 0)} "
+              f"({fmt(o['window_s'] if o else 10.0, ' s', 0)} windows) | {oscillation_text(o)} |",
+              "", "| traffic | value |", "|---|---|",
+              f"| background vehicles, peak | {fmt(t.get('peak_vehicles'))}"
+              + (f" (at {fmt(t.get('peak_vehicles_time_s'), ' s', 1)})" if t.get("peak_vehicles") is not None else "")
+              + " |",
+              f"| background vehicles, mean | {fmt(t.get('mean_vehicles'), '', 0)} |",
+              f"| mean speed of the background vehicles | {fmt(t.get('mean_speed_m_s'), ' m/s')} |",
+              f"| collisions | {fmt(t.get('collisions'))} |",
+              f"| teleports | {fmt(t.get('teleports'))} |", ""]
     return "\n".join(lines)
+
+
+# --check: the metrics a check can name, where metrics.json has them, and whether they are yes/no
+CHECKS = {
+    "route_completed": (("route", "completed"), "bool"),
+    "not_growing": (("path", "oscillation", "growing"), "not"),
+    "stopped_at_route_end": (("ego", "stopped_at_route_end"), "bool"),
+    "completion": (("route", "completion"), "number"),
+    "turns_done": (("route", "turns_done"), "number"),
+    "rms_offset": (("path", "offset_rms_m"), "number"),
+    "max_offset": (("path", "offset_max_m"), "number"),
+    "off_road_s": (("ego", "off_road_time_s"), "number"),
+    "on_road_fraction": (("ego", "on_road_fraction"), "number"),
+    "red_light_violations": (("ego", "red_light_violations"), "number"),
+    "ego_collisions": (("ego", "collisions"), "number"),
+    "lane_departures": (("ego", "lane_departures"), "number"),
+    "min_gap": (("ego", "min_gap_m"), "number"),
+    "distance": (("ego", "distance_m"), "number"),
+    "teleports": (("traffic", "teleports"), "number"),
+}
+for _band, _, _ in SPEED_BANDS:
+    CHECKS[f"rms_offset_{_band}"] = (("path", "by_speed_km_h", _band, "rms_m"), "number")
+    CHECKS[f"max_offset_{_band}"] = (("path", "by_speed_km_h", _band, "max_m"), "number")
+OPS = {"<=": operator.le, "<": operator.lt, ">=": operator.ge, ">": operator.gt, "==": operator.eq}
+
+
+def parse_check(text):
+    """'max_offset<=0.5' -> (text, 'max_offset', '<=', 0.5); 'route_completed' -> (text, name, None, None)."""
+    mt = re.fullmatch(r"\s*([a-z0-9_]+)\s*(?:(<=|>=|==|<|>)\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?))?\s*",
+                      text)
+    if not mt:
+        raise argparse.ArgumentTypeError(f"'{text}': not NAME or NAME<=NUMBER (<, >=, >, == too)")
+    name, op, value = mt.group(1), mt.group(2), mt.group(3)
+    if name not in CHECKS:
+        raise argparse.ArgumentTypeError(f"'{text}': no metric {name} (one of {', '.join(CHECKS)})")
+    kind = CHECKS[name][1]
+    if kind == "number" and op is None:
+        raise argparse.ArgumentTypeError(f"'{text}': {name} is a number: give a threshold, e.g. {name}<=0")
+    if kind != "number" and op is not None:
+        raise argparse.ArgumentTypeError(f"'{text}': {name} is yes/no: name it alone")
+    return text.strip(), name, op, None if value is None else float(value)
+
+
+def check_value(m, name):
+    """The value a check compares: a number, True/False, or None when the run did not measure it."""
+    path, kind = CHECKS[name]
+    v = m
+    for key in path:
+        v = v.get(key) if isinstance(v, dict) else None
+    if v is None or kind == "number":
+        return v
+    return (not v) if kind == "not" else bool(v)
+
+
+def run_checks(m, checks):
+    """Each check's value and whether it passed."""
+    out = []
+    for text, name, op, threshold in checks:
+        v = check_value(m, name)
+        passed = v is True if op is None else v is not None and OPS[op](v, threshold)
+        out.append({"check": text, "metric": name, "value": v,
+                    "wanted": "yes" if op is None else f"{op} {threshold:g}", "passed": bool(passed)})
+    return out
+
+
+def check_text(c):
+    v = c["value"]
+    shown = ("not measured (no such columns in results.csv)" if v is None else ("yes" if v else "no")
+             if isinstance(v, bool) else f"{v:g}" if isinstance(v, (int, float)) else str(v))
+    return f"{c['metric']} = {shown}, wanted {c['wanted']}"
+
+
+def checks_markdown(checks):
+    if not checks:
+        return ""
+    lines = ["| check | result |", "|---|---|"]
+    lines += [f"| `{c['check']}` | {'pass' if c['passed'] else '**FAIL**'}: {check_text(c)} |" for c in checks]
+    return "\n".join(lines) + "\n"
 
 
 def main(argv=None):
@@ -272,6 +505,7 @@ def main(argv=None):
     ap.add_argument("--md", help="where to write the markdown report (default RESULTS_DIR/metrics.md)")
     ap.add_argument("--traffic", default="traffic", help="the traffic component's name (default traffic)")
     ap.add_argument("--vehicle", default="vehicle", help="the ego vehicle component's name (default vehicle)")
+    ap.add_argument("--driver", default="driver", help="the driver model component's name (default driver)")
     ap.add_argument("--gap-threshold", type=float, default=2.0, help="gap to the leader counted as too close [m]")
     ap.add_argument("--half-width", type=float, default=0.9,
                     help="a lane line nearer than this to the measuring point is a departure [m] (half the car)")
@@ -279,17 +513,27 @@ def main(argv=None):
                     help="tls_dist at most this before it disappears counts as crossing the stop line [m]")
     ap.add_argument("--route-end-window", type=float, default=20.0,
                     help="standing at most this before the end of the route counts as stopped at its end [m]")
+    ap.add_argument("--route-complete-margin", type=float, default=30.0,
+                    help="progress at most this short of the route's length counts as completed [m]")
+    ap.add_argument("--check", action="append", type=parse_check, default=[], metavar="CHECK",
+                    help="NAME (yes/no metrics) or NAME<=NUMBER (<, >=, >, ==): fail (exit 1) unless it holds; "
+                         "repeatable; the names are listed above")
     args = ap.parse_args(argv)
     m = metrics(args.results_dir, args.traffic, args.vehicle, args.gap_threshold, args.half_width,
-                args.stop_line_window, args.route_end_window)
+                args.stop_line_window, args.route_end_window, args.driver, args.route_complete_margin)
     d = pathlib.Path(args.results_dir)
     json_path = pathlib.Path(args.json) if args.json else d / "metrics.json"
     md_path = pathlib.Path(args.md) if args.md else d / "metrics.md"
+    if args.check:
+        m["checks"] = run_checks(m, args.check)
     json_path.write_text(json.dumps(m, indent=2) + "\n")
-    text = markdown(m)
+    text = markdown(m) + ("\n" + checks_markdown(m["checks"]) if args.check else "")
     md_path.write_text(text)
     print(text, end="")
-    return 0
+    failed = [c for c in m.get("checks", []) if not c["passed"]]
+    for c in failed:
+        print(f"{d / 'results.csv'}: check failed: {check_text(c)}", file=sys.stderr)
+    return 1 if failed else 0
 
 
 if __name__ == "__main__":

@@ -1,12 +1,14 @@
 #!/usr/bin/python3
 """scripts/drive_metrics.py on a small synthetic results.csv written here: 20 s at 0.1 s with known gap minima, one
 lane departure, three stop-line crossings (green, red, yellow), an ego collision and known traffic counts, so every
-number of the report is known exactly.
+number of the report is known exactly; and smaller runs for the route (completed or not), the offset from the path,
+its oscillation (growing or not) and --check.
 
     /usr/bin/python3 tests/stress/test_drive_metrics.py [-v]
 """
 import csv
 import json
+import math
 import pathlib
 import subprocess
 import sys
@@ -77,6 +79,15 @@ def write_run(directory, columns=COLUMNS, summary=True):
              "steps": 200, "threads": 2}))
 
 
+def write_csv(directory, columns, rows):
+    """A results.csv of the given columns and rows in directory (made when missing)."""
+    directory.mkdir(parents=True, exist_ok=True)
+    with open(directory / "results.csv", "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(columns)
+        w.writerows(rows)
+
+
 class DriveMetrics(unittest.TestCase):
     def setUp(self):
         self.tmp = tempfile.TemporaryDirectory()
@@ -112,7 +123,9 @@ class DriveMetrics(unittest.TestCase):
         self.assertAlmostEqual(e["distance_m"], 200.0)
         self.assertAlmostEqual(e["mean_speed_m_s"], 10.0)
         self.assertEqual(e["off_road_time_s"], 0.0)
+        self.assertEqual(e["on_road_fraction"], 1.0)
         self.assertNotIn("stopped_at_route_end", e)         # no traffic.route_left column
+        self.assertNotIn("route", m)                        # no driver.route_* columns
 
     def test_the_traffic_metrics_are_exact(self):
         self.run_script()
@@ -181,6 +194,7 @@ class DriveMetrics(unittest.TestCase):
         write([row_at(k) for k in range(101)])
         e = drive_metrics.metrics(d)["ego"]
         self.assertAlmostEqual(e["off_road_time_s"], 0.5)
+        self.assertAlmostEqual(e["on_road_fraction"], 9.6 / 10.1)  # 101 rows of 0.1 s, 5 of them off the road
         self.assertEqual(len(e["off_road_starts_s"]), 1)
         self.assertAlmostEqual(e["off_road_starts_s"][0], 2.0)
         self.assertAlmostEqual(e["route_left_min_m"], 4.0)   # -1 is not a distance
@@ -196,6 +210,199 @@ class DriveMetrics(unittest.TestCase):
         self.assertFalse(drive_metrics.metrics(d, route_end_window=3.0)["ego"]["stopped_at_route_end"])
         write([row_at(k) for k in range(101)])
         self.assertFalse(drive_metrics.metrics(d, route_end_window=3.0)["ego"]["stopped_at_route_end"])  # 4 m > 3
+
+    def test_the_route_completed_or_not(self):
+        # 60 s at 0.5 s on a route of 1500 m: progress 25 m/s from 0, three turns taken at 10, 20 and 30 s
+        d = pathlib.Path(self.tmp.name) / "route"
+        columns = ["time", "driver.route_length", "driver.route_progress", "driver.turns_done"]
+
+        def rows(end_progress):
+            return [[0.5 * k, 1500.0, min(12.5 * k, end_progress), min(k // 20, 3)] for k in range(121)]
+
+        write_csv(d, columns, rows(1480.0))                  # stops 20 m short: within the 30 m margin
+        rt = drive_metrics.metrics(d)["route"]
+        self.assertEqual(rt["length_m"], 1500.0)
+        self.assertEqual(rt["progress_m"], 1480.0)
+        self.assertAlmostEqual(rt["completion"], 1480.0 / 1500.0)
+        self.assertTrue(rt["completed"])
+        self.assertIsNone(rt["done_flag"])                  # no driver.route_done column
+        self.assertEqual(rt["turns_done"], 3)
+        md = drive_metrics.markdown(drive_metrics.metrics(d))
+        self.assertIn("| length / progress at the end | 1500 m / 1480 m (98.7 %) |", md)
+        self.assertIn("| completed (within 30 m of the end) | yes |", md)
+        self.assertIn("| turns taken | 3 |", md)
+        self.assertFalse(drive_metrics.metrics(d, route_complete_margin=10.0)["route"]["completed"])
+
+        write_csv(d, columns, rows(1400.0))                  # 100 m short
+        rt = drive_metrics.metrics(d)["route"]
+        self.assertFalse(rt["completed"])
+        self.assertAlmostEqual(rt["completion"], 1400.0 / 1500.0)
+        self.assertIn("| completed (within 30 m of the end) | no |", drive_metrics.markdown(drive_metrics.metrics(d)))
+
+        # the driver's own flag completes it however far the progress says it is; false at the end does not
+        write_csv(d, columns + ["driver.route_done"],
+                  [r + ["true" if k == 120 else "false"] for k, r in enumerate(rows(1400.0))])
+        rt = drive_metrics.metrics(d)["route"]
+        self.assertTrue(rt["completed"])
+        self.assertTrue(rt["done_flag"])
+        self.assertIn("yes (the driver says done)", drive_metrics.markdown(drive_metrics.metrics(d)))
+        write_csv(d, columns + ["driver.route_done"], [r + ["false"] for r in rows(1400.0)])
+        self.assertFalse(drive_metrics.metrics(d)["route"]["completed"])
+
+        # another name of the driver component
+        write_csv(d, ["time", "drv.route_length", "drv.route_progress"], [[0.0, 100.0, 0.0], [1.0, 100.0, 90.0]])
+        self.assertNotIn("route", drive_metrics.metrics(d))
+        self.assertTrue(drive_metrics.metrics(d, driver="drv")["route"]["completed"])
+
+    def test_the_offset_from_the_path(self):
+        # 100 s at 0.1 s: standing 5 s (offset 2 m, not counted), 30 s at 36 km/h (offset ±0.2 m), 30 s at
+        # 79.2 km/h (-0.3 m, once -0.5 m, and a lane change of 5 s at 3 m, not counted), 35 s at 108 km/h (0.1 m)
+        d = pathlib.Path(self.tmp.name) / "path"
+
+        def at(k):
+            if k < 50:
+                return 0.0, 2.0, 0
+            if k < 350:
+                return 10.0, 0.2 if k % 2 else -0.2, 0
+            if k < 650:
+                return (22.0, 3.0, 1) if 450 <= k < 500 else (22.0, -0.5 if k == 600 else -0.3, 0)
+            return 30.0, 0.1, 0
+        rows = [[round(0.1 * k, 10)] + list(at(k)) for k in range(1000)]
+        write_csv(d, ["time", "vehicle.speed", "driver.path_offset", "driver.lane_changing"], rows)
+        p = drive_metrics.metrics(d)["path"]
+        self.assertAlmostEqual(p["counted_time_s"], 90.0)
+        self.assertAlmostEqual(p["lane_change_time_s"], 5.0)
+        self.assertAlmostEqual(p["offset_rms_m"], math.sqrt((300 * 0.04 + 249 * 0.09 + 0.25 + 350 * 0.01) / 900))
+        self.assertAlmostEqual(p["offset_max_m"], 0.5)
+        b = p["by_speed_km_h"]
+        self.assertAlmostEqual(b["below_60"]["rms_m"], 0.2)
+        self.assertAlmostEqual(b["below_60"]["max_m"], 0.2)
+        self.assertAlmostEqual(b["below_60"]["time_s"], 30.0)
+        self.assertAlmostEqual(b["60_100"]["rms_m"], math.sqrt((249 * 0.09 + 0.25) / 250))
+        self.assertAlmostEqual(b["60_100"]["max_m"], 0.5)
+        self.assertAlmostEqual(b["60_100"]["time_s"], 25.0)
+        self.assertAlmostEqual(b["above_100"]["rms_m"], 0.1)
+        self.assertAlmostEqual(b["above_100"]["time_s"], 35.0)
+        md = drive_metrics.markdown(drive_metrics.metrics(d))
+        self.assertIn("| … below 60 km/h | 0.20 m / 0.20 m over 30.0 s |", md)
+        self.assertIn("| … 100 km/h and more | 0.10 m / 0.10 m over 35.0 s |", md)
+        # without the lane-change column the lane change counts
+        write_csv(d, ["time", "vehicle.speed", "driver.path_offset"], [r[:3] for r in rows])
+        p = drive_metrics.metrics(d)["path"]
+        self.assertAlmostEqual(p["offset_max_m"], 3.0)
+        self.assertAlmostEqual(p["counted_time_s"], 95.0)
+        self.assertEqual(p["lane_change_time_s"], 0.0)
+
+    def oscillation(self, amplitude, speed=25.0, seconds=60):
+        """The oscillation report of a weave of period 4 s with the given amplitude (a function of time)."""
+        d = pathlib.Path(self.tmp.name) / "weave"
+        rows = []
+        for k in range(10 * seconds):
+            t = round(0.1 * k, 10)
+            rows.append([t, speed, amplitude(t) * math.sin(2 * math.pi * t / 4.0)])
+        write_csv(d, ["time", "vehicle.speed", "driver.path_offset"], rows)
+        return drive_metrics.metrics(d)["path"]["oscillation"]
+
+    def test_a_growing_oscillation(self):
+        o = self.oscillation(lambda t: 0.05 * math.exp(t / 20.0))
+        self.assertEqual(len(o["peaks_m"]), 6)              # 60 s in windows of 10 s
+        # the peak of each window is the crest at 9 s into it
+        for i, peak in enumerate(o["peaks_m"]):
+            self.assertAlmostEqual(peak, 0.05 * math.exp((10 * i + 9) / 20.0), places=6)
+        self.assertEqual(o["longest_rising_run"], 6)
+        self.assertTrue(o["growing"])
+        self.assertIn("**growing**: peaks 0.08 0.13 0.21 0.35 0.58 0.96 m", drive_metrics.markdown(
+            drive_metrics.metrics(pathlib.Path(self.tmp.name) / "weave")))
+
+    def test_a_steady_oscillation_and_what_else_does_not_grow(self):
+        o = self.oscillation(lambda t: 0.3)
+        self.assertEqual(len(o["peaks_m"]), 6)
+        for peak in o["peaks_m"]:
+            self.assertAlmostEqual(peak, 0.3, places=6)
+        self.assertFalse(o["growing"])
+        # a step from 0.1 m to 0.4 m grows by 300 % but rises over two windows only
+        o = self.oscillation(lambda t: 0.1 if t < 30 else 0.4)
+        self.assertGreater(o["last_peaks_mean_m"], 1.5 * o["first_peaks_mean_m"])
+        self.assertEqual(o["longest_rising_run"], 2)
+        self.assertFalse(o["growing"])
+        # growing by 400 %, steadily, but only from 0.01 to 0.05 m: less than 0.1 m
+        o = self.oscillation(lambda t: 0.01 * math.exp(t / 37.0))
+        self.assertEqual(o["longest_rising_run"], 6)
+        self.assertFalse(o["growing"])
+        # at 20 m/s or less there is no window
+        o = self.oscillation(lambda t: 0.05 * math.exp(t / 20.0), speed=20.0)
+        self.assertEqual(o["peaks_m"], [])
+        self.assertFalse(o["growing"])
+        # 59 s: the last 9 s are no window
+        self.assertEqual(len(self.oscillation(lambda t: 0.3, seconds=59)["peaks_m"]), 5)
+
+    def checked_run(self, progress=1500.0, collisions=0, growing=False):
+        """60 s at 25 m/s on the road along a route of 1500 m, weaving (period 4 s) 0.3 m or growing to 1 m."""
+        d = pathlib.Path(self.tmp.name) / "checked"
+        rows = []
+        for k in range(600):
+            t = round(0.1 * k, 10)
+            amplitude = 0.05 * math.exp(t / 20.0) if growing else 0.3
+            rows.append([t, 25.0, "true", collisions if t >= 30 else 0, -1.0, 0, 1500.0, progress * k / 599,
+                         amplitude * math.sin(2 * math.pi * t / 4.0)])
+        write_csv(d, ["time", "vehicle.speed", "vehicle.on_road", "traffic.ego_collisions", "traffic.tls_dist",
+                      "traffic.tls_state", "driver.route_length", "driver.route_progress", "driver.path_offset"],
+                  rows)
+        return d
+
+    E2E_CHECKS = ["route_completed", "max_offset<=0.5", "rms_offset<=0.25", "off_road_s<=0",
+                  "red_light_violations<=0", "ego_collisions<=0", "not_growing"]
+
+    def run_checks(self, d, checks):
+        args = [x for c in checks for x in ("--check", c)]
+        return subprocess.run([sys.executable, str(SCRIPT), str(d), *args], capture_output=True, text=True)
+
+    def test_checks_that_pass(self):
+        d = self.checked_run()
+        r = self.run_checks(d, self.E2E_CHECKS + ["completion>=0.99"])
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertEqual(r.stderr, "")
+        checks = json.loads((d / "metrics.json").read_text())["checks"]
+        self.assertEqual([c["check"] for c in checks], self.E2E_CHECKS + ["completion>=0.99"])
+        self.assertTrue(all(c["passed"] for c in checks))
+        rms = next(c for c in checks if c["metric"] == "rms_offset")
+        self.assertAlmostEqual(rms["value"], 0.3 / math.sqrt(2), places=3)   # a sine's RMS
+        self.assertEqual(rms["wanted"], "<= 0.25")
+        self.assertIn("| `max_offset<=0.5` | pass: max_offset = 0.3, wanted <= 0.5 |", r.stdout)
+        self.assertIn("| `route_completed` | pass: route_completed = yes, wanted yes |", r.stdout)
+
+    def test_checks_that_fail_are_listed(self):
+        d = self.checked_run(progress=1000.0, collisions=1, growing=True)
+        r = self.run_checks(d, self.E2E_CHECKS + ["lane_departures<=0", "max_offset<0.96", "max_offset>0.9"])
+        self.assertEqual(r.returncode, 1)
+        csv_path = d / "results.csv"
+        failed = r.stderr.splitlines()
+        self.assertEqual(failed, [
+            f"{csv_path}: check failed: route_completed = no, wanted yes",
+            f"{csv_path}: check failed: max_offset = {0.05 * math.exp(59 / 20.0):g}, wanted <= 0.5",
+            f"{csv_path}: check failed: rms_offset = "
+            f"{json.loads((d / 'metrics.json').read_text())['path']['offset_rms_m']:g}, wanted <= 0.25",
+            f"{csv_path}: check failed: ego_collisions = 1, wanted <= 0",
+            f"{csv_path}: check failed: not_growing = no, wanted yes",
+            f"{csv_path}: check failed: lane_departures = not measured (no such columns in results.csv), "
+            "wanted <= 0"])
+        checks = {c["check"]: c for c in json.loads((d / "metrics.json").read_text())["checks"]}
+        self.assertTrue(checks["off_road_s<=0"]["passed"])
+        self.assertTrue(checks["red_light_violations<=0"]["passed"])
+        self.assertTrue(checks["max_offset<0.96"]["passed"])       # 0.956
+        self.assertTrue(checks["max_offset>0.9"]["passed"])
+        self.assertIn("| `not_growing` | **FAIL**: not_growing = no, wanted yes |", r.stdout)
+        # the metrics are written all the same
+        self.assertFalse(json.loads((d / "metrics.json").read_text())["route"]["completed"])
+
+    def test_a_check_that_does_not_parse_is_a_usage_error(self):
+        d = self.checked_run()
+        for bad, said in (("max_offset", "is a number: give a threshold"), ("route_completed<=1", "is yes/no"),
+                          ("offset<=1", "no metric offset"), ("max_offset=<1", "not NAME or NAME<=NUMBER")):
+            r = self.run_checks(d, [bad])
+            self.assertEqual(r.returncode, 2, bad)
+            self.assertIn(said, r.stderr)
+        self.assertEqual(self.run_checks(d, [" max_offset <= 5e-1 "]).returncode, 0)
 
     def test_a_directory_without_results_is_an_error(self):
         r = subprocess.run([sys.executable, str(SCRIPT), str(pathlib.Path(self.tmp.name) / "nothing")],
