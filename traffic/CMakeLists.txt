@@ -8,16 +8,20 @@ find_package(SUMO CONFIG REQUIRED)
 get_filename_component(ADAS_SUMO_HOME "${SUMO_DIR}/.." ABSOLUTE)
 set(ADAS_SUMO_NETS_DIR ${PROJECT_BINARY_DIR}/sumo_nets)
 
+# The .sumocfg reader without SUMO: the master's scenario command reads configurations too.
+add_library(adas_sumo_config STATIC src/sumo_config.cpp)
+target_include_directories(adas_sumo_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(adas_sumo_config PUBLIC adas_core PRIVATE pugixml::pugixml)
+
 add_library(adas_traffic STATIC
   src/sumo_api.cpp
   src/libsumo_api.cpp
   src/libtraci_api.cpp
-  src/sumo_config.cpp
   src/traffic_simulation.cpp)
 target_include_directories(adas_traffic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # libsumocpp and libtracicpp export the same libsumo:: data types and tcpip:: helpers, built from the same sources
 # of one SUMO release, and their APIs in different namespaces (libsumo:: / libtraci::): both link into one binary.
-target_link_libraries(adas_traffic PUBLIC adas_core SUMO::libsumocpp SUMO::libtracicpp PRIVATE adas_road_network pugixml::pugixml)
+target_link_libraries(adas_traffic PUBLIC adas_core adas_sumo_config SUMO::libsumocpp SUMO::libtracicpp PRIVATE adas_road_network pugixml::pugixml)
 target_compile_definitions(adas_traffic PUBLIC ADAS_SUMO_HOME="${ADAS_SUMO_HOME}"
   ADAS_SUMO_NETS_DIR="${ADAS_SUMO_NETS_DIR}")
 

@@ -125,6 +125,7 @@ struct variable_spec {
     std::string initial;     ///< empty: no attribute (the FMI default applies)
     std::optional<json> start;
     std::string unit, description;
+    std::string declared_type; ///< String only: adas.Path or adas.PathOrName (docs/paths.md); empty none
     unsigned vr = 0;
 };
 
@@ -337,6 +338,12 @@ package_spec load_list(const fs::path& file, const std::optional<std::string>& n
         if (jv.contains("start")) v.start = jv["start"];
         v.unit = get_string(jv, "unit", where);
         v.description = get_string(jv, "description", where);
+        v.declared_type = get_string(jv, "declared_type", where);
+        if (!v.declared_type.empty() && (v.type != base_type::string ||
+                                         (v.declared_type != "adas.Path" && v.declared_type != "adas.PathOrName")))
+            throw package_error(where + ": \"declared_type\" \"" + v.declared_type + "\" is not one of the "
+                                "project's String types adas.Path, adas.PathOrName (docs/paths.md), or the variable "
+                                "is not a String");
         if (!v.unit.empty() && v.type != base_type::real)
             throw package_error(where + ": only a Real can have a unit");
         if (jv.contains("vr")) {
@@ -352,11 +359,11 @@ package_spec load_list(const fs::path& file, const std::optional<std::string>& n
                                 type_name(v.type) + " variable '" + it->second +
                                 "' (value references are unique per type; drop \"vr\" to number them in order)");
         static const std::set<std::string> known = {"name", "type", "causality", "variability", "initial",
-                                                    "start", "unit", "description", "vr"};
+                                                    "start", "unit", "description", "vr", "declared_type"};
         for (const auto& [key, _] : jv.items())
             if (!known.count(key))
                 throw package_error(where + ": unknown key \"" + key + "\" (known: name, type, causality, "
-                                    "variability, initial, start, unit, description, vr)");
+                                    "variability, initial, start, unit, description, vr, declared_type)");
         complete_variable(v, where);
         p.variables.push_back(std::move(v));
     }
@@ -409,6 +416,17 @@ std::string model_description_xml(const package_spec& p, const std::string& guid
         for (const auto& u : units) x << "    <Unit name=\"" << xml_escape(u) << "\"/>\n";
         x << "  </UnitDefinitions>\n";
     }
+    std::set<std::string> types;
+    for (const auto& v : p.variables)
+        if (!v.declared_type.empty()) types.insert(v.declared_type);
+    if (!types.empty()) {
+        x << "  <TypeDefinitions>\n";
+        for (const auto& t : types)
+            x << "    <SimpleType name=\"" << t << "\" description=\"a file path: relative to the file that names it "
+              << (t == "adas.PathOrName" ? "(a bare name without such a file is a built-in name) " : "")
+              << "(docs/paths.md)\"><String/></SimpleType>\n";
+        x << "  </TypeDefinitions>\n";
+    }
     x << "  <LogCategories>\n"
       << "    <Category name=\"logStatusWarning\" description=\"warnings of the adapter and the tool\"/>\n"
       << "    <Category name=\"logStatusError\" description=\"errors, with the tail of the tool's stderr\"/>\n"
@@ -436,6 +454,7 @@ std::string model_description_xml(const package_spec& p, const std::string& guid
         x << " causality=\"" << v.causality << "\" variability=\"" << v.variability << "\"";
         if (!v.initial.empty()) x << " initial=\"" << v.initial << "\"";
         x << "><" << type_name(v.type);
+        if (!v.declared_type.empty()) x << " declaredType=\"" << v.declared_type << "\"";
         if (v.start) x << " start=\"" << xml_escape(start_text(v, v.name)) << "\"";
         if (!v.unit.empty()) x << " unit=\"" << xml_escape(v.unit) << "\"";
         x << "/></ScalarVariable>\n";

@@ -24,6 +24,7 @@
 #include "live.h"
 #include "progress_bar.h"
 #include "report.h"
+#include "scenario.h"
 #include "sweep.h"
 #include "temp_root.h"
 #include "validators.h"
@@ -54,6 +55,7 @@ struct run_args {
     std::string replay;       ///< drive log to replay (driver component in replay mode)
     std::string record_drive; ///< drive log to record (driver component in record mode)
     adas::cli::live_args live; ///< --live: the browser view (docs/live.md)
+    adas::cli::scenario_args map; ///< --sumocfg / --net / --osm / --opendrive: make the scenario first
 };
 
 /// Applies one `--step-multiple component=N`: the component then steps every N base steps (its stepMultiple).
@@ -82,11 +84,20 @@ void apply_step_multiple(adas::ssp::system_structure& system, const std::string&
 
 int run_command(run_args& a)
 {
+    if (adas::cli::has_scenario_input(a.map)) {
+        // the one-step form: the scenario goes into <out>/scenario, the results into <out>
+        if (!a.system.empty())
+            throw adas::error("give either a scenario (.ssd) or a map (--sumocfg, --net, --osm, --opendrive), not both");
+        if (a.out.empty()) a.out = (fs::path("results") / adas::cli::scenario_name(a.map)).string();
+        a.map.out = (fs::path(a.out) / "scenario").string();
+        a.map.stop = a.stop;
+        a.map.quiet = a.quiet;
+        a.system = adas::cli::make_scenario(a.map).ssd.string();
+    } else if (a.system.empty()) {
+        throw adas::error("run: give a scenario (.ssd), or a map with --sumocfg, --net, --osm or --opendrive");
+    }
     auto system = adas::ssp::load_system_structure(a.system);
     for (const auto& sm : a.step_multiples) apply_step_multiple(system, sm);
-    // For the tools (inherited through the FIP adapter): a relative file parameter that is not found from the
-    // working directory is looked for next to the scenario (vp.platform, vp.dbc; docs/failure.md "Security").
-    ::setenv("ADAS_SCENARIO", fs::absolute(a.system).lexically_normal().c_str(), 1);
     adas::master::execution_options opt;
     opt.algorithm = a.algorithm;
     opt.threads = a.threads;
@@ -206,7 +217,9 @@ int main(int argc, char** argv)
 
     run_args ra;
     auto* run = app.add_subcommand("run", "Run an SSP system (.ssd) and write results.csv and summary.json");
-    run->add_option("system", ra.system, "System structure description (.ssd)")->required()->check(CLI::ExistingFile);
+    run->add_option("system", ra.system, "System structure description (.ssd); or make one from a map with the "
+                                         "options of `adas-cosim scenario` (--sumocfg, --net, --osm, --opendrive, --ego-...)")
+        ->check(CLI::ExistingFile);
     run->add_option("--stop", ra.stop, "Stop time in seconds (default: the .ssd's DefaultExperiment)");
     run->add_option("--step", ra.step, "Base step, e.g. 2ms or 0.002 (default: the .ssd's annotation)");
     run->add_option("--out", ra.out, "Output directory (default: results/<system name>)");
@@ -229,6 +242,10 @@ int main(int argc, char** argv)
                     "Seconds between progress lines when stderr is not a terminal (default 5; 0: none)")
         ->check(CLI::Range(0.0, 86400.0));
     adas::cli::add_live_options(run, ra.live);
+    adas::cli::add_scenario_options(run, ra.map, false);
+
+    adas::cli::scenario_args sc;
+    auto* scenario = adas::cli::add_scenario_command(app, sc);
 
     std::string fmu_path;
     auto* inspect = app.add_subcommand("inspect", "Print an FMU's model description and variables");
@@ -250,6 +267,7 @@ int main(int argc, char** argv)
         const adas::cli::temp_root temporaries;
         if (*run) return run_command(ra);
         if (*sweep) return adas::cli::sweep_command(sa);
+        if (*scenario) return adas::cli::scenario_command(sc);
         if (*inspect) return inspect_command(fmu_path);
         if (*report) return adas::cli::report_command(rp);
     } catch (const std::exception& e) {

@@ -5,12 +5,15 @@
 #include <cmath>
 #include <cstdlib>
 #include <deque>
+#include <filesystem>
 #include <map>
 #include <sstream>
 
 #include "adas/core/error.h"
 
 namespace adas::master {
+
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -422,10 +425,23 @@ void execution::set_external(const external_input& in, double value)
     }
 }
 
+std::string resolve_path_value(const std::string& declared_type, const std::string& value, const fs::path& base)
+{
+    if (declared_type != "adas.Path" && declared_type != "adas.PathOrName") return value;
+    if (value.empty()) return value;
+    const fs::path p(value);
+    if (p.is_absolute()) return value;
+    const fs::path there = (base / p).lexically_normal();
+    std::error_code ec;
+    // a bare name (city, car) with no such file next to the naming file is the FMU's own name for something
+    if (declared_type == "adas.PathOrName" && value.find('/') == std::string::npos && !fs::exists(there, ec)) return value;
+    return there.string();
+}
+
 void execution::resolve_start_values(const ssp::system_structure& system)
 {
-    auto resolve = [&](std::size_t si, const std::string& var, const std::string& text, std::optional<var_type> declared,
-                       const std::string& where) {
+    auto resolve = [&](std::size_t si, const std::string& var, std::string text, std::optional<var_type> declared,
+                       const std::string& where, const fs::path& base) {
         slave& s = sys_.slaves[si];
         const auto* v = s.fmu->description().find(var);
         if (!v)
@@ -440,11 +456,14 @@ void execution::resolve_start_values(const ssp::system_structure& system)
         if (declared && fmi::transport_type(*declared) != fmi::transport_type(v->type))
             throw error(where + ": " + s.name + "." + var + " is " + std::string(fmi::to_string(v->type)) +
                         ", the value is given as " + std::string(fmi::to_string(*declared)));
+        // One rule for paths (docs/paths.md): relative to the file that names the value; the FMU gets it absolute.
+        if (v->type == var_type::string) text = resolve_path_value(v->declared_type, text, base);
         start_values_.push_back({si, v, parse_value(where + ": " + s.name + "." + var, *v, text)});
     };
     for (std::size_t si = 0; si < system.components.size(); ++si)
         for (const auto& p : system.components[si].parameters)
-            resolve(si, p.name, p.value, from_ssp(p.type), at_location(p.file, p.line, "parameter"));
+            resolve(si, p.name, p.value, from_ssp(p.type), at_location(p.file, p.line, "parameter"),
+                    fs::absolute(p.file).parent_path());
     for (const auto& assignment : options_.parameters) {
         const auto eq = assignment.find('=');
         const auto dot = assignment.find('.');
@@ -455,7 +474,7 @@ void execution::resolve_start_values(const ssp::system_structure& system)
         while (si < sys_.slaves.size() && sys_.slaves[si].name != comp) ++si;
         if (si == sys_.slaves.size()) throw error("--param '" + assignment + "': no component '" + comp + "'");
         resolve(si, assignment.substr(dot + 1, eq - dot - 1), assignment.substr(eq + 1), std::nullopt,
-                "--param '" + assignment + "'");
+                "--param '" + assignment + "'", fs::current_path());
     }
 }
 

@@ -367,6 +367,7 @@ scalar_variable parser::parse_variable(pugi::xml_node sv, std::size_t index)
                        "<Enumeration/>)");
     if (pugi::xml_attribute a = type_node.attribute("start")) v.start = a.value();
     v.unit = type_node.attribute("unit").value();
+    v.declared_type = type_node.attribute("declaredType").value();
     if (v.type == var_type::real || v.type == var_type::integer || v.type == var_type::enumeration)
         for (auto [name, bound] : {std::pair{"min", &v.min}, std::pair{"max", &v.max}}) {
             // The variable's own bound, else its declaredType's (FMI 2.0: attributes default to the type's).

@@ -119,7 +119,7 @@ def scenario(net, sc, name=None, variant=None):
              '     overrides while active, lka_mode 1, lane_select) and the ADAS functions, which steer the car',
              '     (steer_adas, adas_steer_active) and command its gears (gear_cmd).',
              f'         {run}         (results/{name}/results.csv)',
-             '     Run from the repository root' + (': vp.platform is relative to the working directory. -->' if adas == "vp" else '. -->'),
+             '     Runs from any working directory' + (': vp.platform is relative to this file (docs/paths.md). -->' if adas == "vp" else ' (docs/paths.md). -->'),
              f'<ssd:SystemStructureDescription version="1.0" name="{name}"',
              '    xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription"',
              '    xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon"',
@@ -135,7 +135,7 @@ def scenario(net, sc, name=None, variant=None):
     if adas == "adas":
         lines += component("adas", "adas", [])
     else:
-        lines += component("vp", "vp", [("platform", "String", f"ecu_apps/sc/{sc}/platform.json")], 1)
+        lines += component("vp", "vp", [("platform", "String", f"../ecu_apps/sc/{sc}/platform.json")], 1)
     lines += ['    </ssd:Elements>', '    <ssd:Connections>']
     px, py = n["ego_pos"]
     c = [("vehicle", px, "traffic", "ego_x"), ("vehicle", py, "traffic", "ego_y"),

@@ -435,3 +435,22 @@ TEST(Execution, AnExternalInputIsSetBetweenStepsAndReachesTheFmu)
     for (std::size_t k = 1; k < obs.seen.size(); ++k) EXPECT_DOUBLE_EQ(obs.seen[k], 3.0 * static_cast<double>(k)) << k;
     EXPECT_THROW(ex.add_external_input("gain.u"), error); // after initialisation
 }
+
+TEST(PathRule, APathIsRelativeToTheFileThatNamesIt)
+{
+    using adas::master::resolve_path_value;
+    temp_dir d;
+    std::ofstream(d / "city") << "a file named like a built-in name";
+    const auto base = d.path();
+    EXPECT_EQ(resolve_path_value("adas.Path", "p.json", base), (base / "p.json").string());
+    EXPECT_EQ(resolve_path_value("adas.Path", "../x/p.json", base), (base.parent_path() / "x" / "p.json").string());
+    EXPECT_EQ(resolve_path_value("adas.Path", "/abs/p.json", base), "/abs/p.json");
+    EXPECT_EQ(resolve_path_value("adas.Path", "", base), "");
+    // a bare name is a built-in name unless such a file is there
+    EXPECT_EQ(resolve_path_value("adas.PathOrName", "country", base), "country");
+    EXPECT_EQ(resolve_path_value("adas.PathOrName", "city", base), (base / "city").string());
+    EXPECT_EQ(resolve_path_value("adas.PathOrName", "nets/a.sumocfg", base), (base / "nets" / "a.sumocfg").string());
+    // other strings are not paths
+    EXPECT_EQ(resolve_path_value("", "p.json", base), "p.json");
+    EXPECT_EQ(resolve_path_value("other.Type", "p.json", base), "p.json");
+}

@@ -21,6 +21,7 @@ struct ssd_builder {
         std::string name, fmu;
         int multiple = 1;
         std::vector<std::pair<std::string, std::string>> reals; // inline Real parameters
+        std::vector<std::pair<std::string, std::string>> strings = {}; // inline String parameters
     };
     struct conn {
         std::string from, from_var, to, to_var;
@@ -56,11 +57,13 @@ struct ssd_builder {
             "  <ssd:System name=\"" + name + "\">\n    <ssd:Elements>\n";
         for (const auto& c : comps) {
             s += "      <ssd:Component name=\"" + c.name + "\" source=\"" + c.fmu + "\">\n";
-            if (!c.reals.empty()) {
+            if (!c.reals.empty() || !c.strings.empty()) {
                 s += "        <ssd:ParameterBindings><ssd:ParameterBinding><ssd:ParameterValues><ssv:ParameterSet "
                      "version=\"1.0\" name=\"p\"><ssv:Parameters>\n";
                 for (const auto& [k, v] : c.reals)
                     s += "          <ssv:Parameter name=\"" + k + "\"><ssv:Real value=\"" + v + "\"/></ssv:Parameter>\n";
+                for (const auto& [k, v] : c.strings)
+                    s += "          <ssv:Parameter name=\"" + k + "\"><ssv:String value=\"" + v + "\"/></ssv:Parameter>\n";
                 s += "        </ssv:Parameters></ssv:ParameterSet></ssd:ParameterValues></ssd:ParameterBinding>"
                      "</ssd:ParameterBindings>\n";
             }

@@ -258,13 +258,13 @@ TEST(VpFmu, MissingPlatformIsAnErrorThatSaysWhatToSet)
     const auto r2 = run_command(adas::test::cosim() + " run " + b.write(d).string() + " -q --out " + (d / "out").string() +
                                 " --param vp.platform=nope.json");
     EXPECT_NE(r2.exit_code, 0);
-    EXPECT_NE(r2.output.find("platform 'nope.json' not found"), std::string::npos) << r2.output;
+    EXPECT_NE(r2.output.find("/nope.json' not found"), std::string::npos) << r2.output; // relative to the working directory
 }
 
-TEST(VpFmu, ARelativePlatformIsFoundNextToTheScenario)
+TEST(VpFmu, ARelativePlatformIsRelativeToTheFileThatNamesIt)
 {
-    // Run from /: the platform (here a firmware .elf) is neither in the working directory nor in the FMU's
-    // resources, but next to the .ssd; a missing one names the scenario it was looked for next to.
+    // docs/paths.md: a platform named in the .ssd is found next to it whatever the working directory (here /); one
+    // given with --param is relative to the working directory; a missing one names the path it was looked for at.
     adas::test_support::temp_dir d;
     std::filesystem::create_directories(d / "scen");
     std::filesystem::copy_file(adas::vp::test::firmware("wfi_idle"), d / "scen" / "idle.elf");
@@ -272,15 +272,25 @@ TEST(VpFmu, ARelativePlatformIsFoundNextToTheScenario)
     b.stop = 0.01;
     b.base_step = "0.002";
     b.component("vp", "vp");
+    b.comps[0].strings = {{"platform", "idle.elf"}};
     const auto ssd = b.write(d, "scen/relative.ssd");
-    const std::string run = "cd / && " + adas::test::cosim() + " run " + ssd.string() + " -q --out " + (d / "out").string();
-    const auto ok = run_command(run + " --param vp.platform=idle.elf");
+    const std::string out = " -q --out " + (d / "out").string();
+    const auto ok = run_command("cd / && " + adas::test::cosim() + " run " + ssd.string() + out);
     EXPECT_EQ(ok.exit_code, 0) << ok.output;
-    const auto bad = run_command(run + " --param vp.platform=missing.elf");
+    const auto from_cwd = run_command("cd " + (d / "scen").string() + " && " + adas::test::cosim() + " run " +
+                                      ssd.string() + out + " --param vp.platform=idle.elf");
+    EXPECT_EQ(from_cwd.exit_code, 0) << from_cwd.output;
+    const auto not_in_cwd = run_command("cd / && " + adas::test::cosim() + " run " + ssd.string() + out +
+                                        " --param vp.platform=idle.elf");
+    EXPECT_EQ(not_in_cwd.exit_code, 1) << not_in_cwd.output;
+    EXPECT_NE(not_in_cwd.output.find("platform '/idle.elf' not found"), std::string::npos) << not_in_cwd.output;
+
+    b.comps[0].strings = {{"platform", "missing.elf"}};
+    const auto missing = b.write(d, "scen/missing.ssd");
+    const auto bad = run_command("cd / && " + adas::test::cosim() + " run " + missing.string() + out);
     EXPECT_EQ(bad.exit_code, 1) << bad.output;
-    EXPECT_NE(bad.output.find("platform 'missing.elf' not found"), std::string::npos) << bad.output;
-    EXPECT_NE(bad.output.find((d / "scen" / "missing.elf").string() + " next to the scenario " + ssd.string()),
-              std::string::npos) << bad.output;
+    EXPECT_NE(bad.output.find("platform '" + (d / "scen" / "missing.elf").string() + "' not found"), std::string::npos)
+        << bad.output;
 }
 
 namespace {

@@ -100,23 +100,26 @@ json variable_list(const vp::dbc::database& db)
     json vars = json::array();
     const parameters p;
     vars.push_back(json{{"name", "platform"}, {"type", "String"}, {"causality", "parameter"}, {"start", p.platform},
-                    {"description", "platform JSON (docs/vp-platform.md) or one firmware .elf; relative: to the "
-                                    "working directory, then the FMU's resources"}});
+                    {"declared_type", "adas.Path"},
+                    {"description", "platform JSON (docs/vp-platform.md) or one firmware .elf; relative: to the file "
+                                    "that names it (docs/paths.md), else the working directory, then the FMU's resources"}});
     vars.push_back(json{{"name", "quantum"}, {"type", "Real"}, {"causality", "parameter"}, {"start", p.quantum},
                     {"unit", "s"}, {"description", "synchronisation quantum; 0: the platform file's"}});
     vars.push_back(json{{"name", "threads"}, {"type", "Integer"}, {"causality", "parameter"}, {"start", p.threads},
                     {"description", "host threads; 0: the platform file's"}});
     vars.push_back(json{{"name", "strategy"}, {"type", "String"}, {"causality", "parameter"}, {"start", p.strategy},
                     {"description", "thread mapping (per-vecu-threads, single-thread, adaptive); empty: the platform file's"}});
-    vars.push_back(json{{"name", "dbc"}, {"type", "String"}, {"causality", "parameter"}, {"start", p.dbc},
+    vars.push_back(json{{"name", "dbc"}, {"type", "String"}, {"causality", "parameter"}, {"start", p.dbc}, {"declared_type", "adas.Path"},
                     {"description", "DBC mapping the variables to CAN frames; empty: the one packaged in the FMU"}});
     vars.push_back(json{{"name", "can_bus"}, {"type", "String"}, {"causality", "parameter"}, {"start", p.can_bus},
                     {"description", "the platform's CAN bus the residual bus joins; empty: the first (a platform "
                                     "without CAN gets a private can0 at 500 kbit/s)"}});
     vars.push_back(json{{"name", "stats_file"}, {"type", "String"}, {"causality", "parameter"}, {"start", p.stats_file},
+                    {"declared_type", "adas.Path"},
                     {"description", "write run statistics as JSON here at terminate; empty: vp_stats.json in the run's "
                                     "folder (adas-cosim run --out), none without one"}});
     vars.push_back(json{{"name", "can_trace"}, {"type", "String"}, {"causality", "parameter"}, {"start", p.can_trace},
+                    {"declared_type", "adas.PathOrName"},
                     {"description", "write the residual bus's frames in candump log format here; empty: the platform "
                                     "file's trace, else <bus>.log in the run's folder (adas-cosim run --out); none: "
                                     "no trace"}});
@@ -159,8 +162,8 @@ json variable_list(const vp::dbc::database& db)
             {"variables", vars}};
 }
 
-/// `name` as given when it exists (absolute, or relative to the working directory), else inside `resources`, else
-/// next to the scenario that adas-cosim runs ($ADAS_SCENARIO, the .ssd).
+/// `name` as given when it exists (absolute, or relative to the working directory: adas-cosim passes a relative path
+/// of the scenario made absolute against the file that names it, docs/paths.md), else inside `resources`.
 fs::path resolve_input(const std::string& name, const fs::path& resources, const char* what)
 {
     const fs::path p(name);
@@ -170,12 +173,6 @@ fs::path resolve_input(const std::string& name, const fs::path& resources, const
     if (p.is_relative() && !resources.empty()) {
         if (fs::is_regular_file(resources / p, ec)) return resources / p;
         tried += ", " + (resources / p).string();
-    }
-    const char* scenario = std::getenv("ADAS_SCENARIO");
-    if (p.is_relative() && scenario && *scenario) {
-        const fs::path next = fs::path(scenario).parent_path() / p;
-        if (fs::is_regular_file(next, ec)) return next;
-        tried += ", " + next.string() + " next to the scenario " + scenario;
     }
     throw error(std::string(what) + " '" + name + "' not found (tried " + tried + ")");
 }

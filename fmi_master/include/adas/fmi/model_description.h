@@ -41,6 +41,7 @@ struct scalar_variable {
     std::optional<std::string> start;           ///< as written in the XML (Boolean "true"/"false"/"1"/"0")
     std::string unit;
     std::optional<double> min, max; ///< Real, Integer and Enumeration bounds, where given
+    std::string declared_type;      ///< the type element's declaredType ("" none), e.g. adas.Path (docs/paths.md)
     std::string description;
     int line = 0; ///< line in modelDescription.xml
 };

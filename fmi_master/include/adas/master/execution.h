@@ -1,5 +1,6 @@
 #pragma once
 /// An execution: a loaded SSP system, its FMU instances and connections, stepped by a master algorithm.
+#include <filesystem>
 #include <memory>
 #include <optional>
 #include <string>
@@ -40,6 +41,13 @@ struct external_input {
     std::size_t slave = 0;
     std::size_t index = 0; ///< into the slave's input block of `type`
 };
+
+/// The value of a String start value as the FMU gets it (docs/paths.md): for a variable of declaredType adas.Path a
+/// relative path is made absolute against `base`, the directory of the file that names it (the .ssd's, or the
+/// working directory for --param); adas.PathOrName likewise, except that a bare name without '/' and without such a
+/// file there stays as it is (a built-in name: city, car). Any other type: the value unchanged.
+std::string resolve_path_value(const std::string& declared_type, const std::string& value,
+                               const std::filesystem::path& base);
 
 /// Builds the system (loads and instantiates every FMU, resolves connections and parameters) on construction;
 /// the destructor terminates what is still running and frees every instance, even after an error.
