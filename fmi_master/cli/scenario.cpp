@@ -626,9 +626,13 @@ scenario_files make_scenario(const scenario_args& a)
     set_parameter(driver, "net", "String", relative_to(files.net, out));
     set_parameter(driver, "route", "String", join(route.edges, " "));
     if (a.ego_speed_kmh > 0) set_parameter(driver, "max_speed", "Real", number(a.ego_speed_kmh / 3.6));
-    if (auto vp = component(system, "vp"))
-        set_parameter(vp, "platform", "String",
-                      relative_to(fs::path(ADAS_SC_DIR) / a.sc / "platform.json", out));
+    if (auto vp = component(system, "vp")) {
+        const fs::path platform = a.platform.empty() ? fs::path(ADAS_SC_DIR) / a.sc / "platform.json" : fs::path(a.platform);
+        if (!fs::is_regular_file(platform, ec)) throw adas::error("--platform " + platform.string() + ": no such file");
+        set_parameter(vp, "platform", "String", relative_to(platform, out));
+    } else if (!a.platform.empty()) {
+        throw adas::error("--platform goes with a vECU stack (--sc sca, scb, scc or scd)");
+    }
     // the route driver's inputs (docs/driver.md "Route mode")
     connect(system, "vehicle", "x", "driver", "x");
     connect(system, "vehicle", "y", "driver", "y");
@@ -694,6 +698,7 @@ void add_scenario_options(CLI::App* app, scenario_args& a, bool with_out)
     app->add_option("--min-turns", a.min_turns, "--ego-route auto: at least this many junction turns (default 3)")
         ->check(CLI::Range(0, 1000));
     app->add_option("--fmu-dir", a.fmu_dir, "Where the FMUs are (default: the build's fmus/)");
+    app->add_option("--platform", a.platform, "The vp platform file (default: ecu_apps/sc/<sc>/platform.json)");
 }
 
 CLI::App* add_scenario_command(CLI::App& app, scenario_args& a)

@@ -33,6 +33,7 @@ struct scenario_args {
     double min_route_length = 1000;       ///< [m] for --ego-route auto
     int min_turns = 3;                    ///< junction turns for --ego-route auto
     std::string fmu_dir;                  ///< where the FMUs are (default: the build's fmus/)
+    std::string platform;                 ///< the vp platform file (default: ecu_apps/sc/<sc>/platform.json)
     bool quiet = false;
 };
 

@@ -22,6 +22,14 @@ add_dependencies(test_cli adas-cosim)
 if(TARGET mass_fmu) # a tool FMU, for the temporary-directory tests
   add_dependencies(test_cli mass_fmu fip-mass-tool)
 endif()
+# adas-cosim scenario: needs the FMUs it points at and the test net cross (tests/vehicle_dyn, vehicle_test_nets).
+if(TARGET adas_vehicle)
+  adas_master_test(test_scenario test_scenario.cpp)
+  target_link_libraries(test_scenario PRIVATE nlohmann_json::nlohmann_json pugixml::pugixml)
+  target_compile_definitions(test_scenario PRIVATE
+    ADAS_TEST_CROSS_NET="${PROJECT_BINARY_DIR}/tests/vehicle_dyn/nets/cross.net.xml")
+  add_dependencies(test_scenario adas-cosim vehicle_test_nets traffic_fmu vehicle_fmu driver_fmu vp_fmu)
+endif()
 adas_master_test(test_sweep test_sweep.cpp)
 target_link_libraries(test_sweep PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(test_sweep PRIVATE ADAS_TEST_FIRMWARE_DIR="${ADAS_FIRMWARE_DIR}")
