@@ -11,6 +11,7 @@
 #include <fstream>
 
 #include "adas/core/error.h"
+#include "support/temp_dir.h"
 #include "support/test_system.h"
 #include "vehicle_test_support.h"
 
@@ -83,6 +84,28 @@ TEST(RoadGeometry, LinesOfATwoWayRoad)
     EXPECT_NEAR(hits[2].perpendicular_m, 8.25, 1e-9);
     EXPECT_TRUE(road.on_surface(vec2(500, 3)));
     EXPECT_FALSE(road.on_surface(vec2(500, 3.5)));
+}
+
+TEST(RoadGeometry, NoGapInTheSurfaceBetweenAdjacentLanes)
+{
+    // netconvert writes shapes to 1 cm by default: two 3.25 m lanes of the city's arterials have centres 3.26 m
+    // apart, and their surfaces left a 1 cm strip between them where on_road was false (10 ms of a lane change,
+    // measured in the driver's route test through the city). The surface overlaps its neighbour now.
+    ode_library ode;
+    adas::test_support::temp_dir dir;
+    std::ofstream(dir / "rounded.net.xml") << R"(<net>
+  <edge id="e" from="a" to="b">
+    <lane id="e_0" index="0" speed="13.89" length="100.00" width="3.25" shape="0.00,-4.89 100.00,-4.89"/>
+    <lane id="e_1" index="1" speed="13.89" length="100.00" width="3.25" shape="0.00,-1.63 100.00,-1.63"/>
+  </edge>
+</net>
+)";
+    const auto net = road_network::load(dir / "rounded.net.xml");
+    road_geometry road(net);
+    for (double y = -3.30; y <= -3.22; y += 0.001) EXPECT_TRUE(road.on_surface(vec2(50, y))) << y;
+    EXPECT_TRUE(road.on_surface(vec2(50, -0.01)));   // the edge of the road: 1.6 cm beyond e_1's half width
+    EXPECT_FALSE(road.on_surface(vec2(50, 0.05)));   // 5 cm beyond it: off the road
+    EXPECT_FALSE(road.on_surface(vec2(50, -6.6)));
 }
 
 TEST(LaneSensor, StraightRoadInTheRightLane)

@@ -68,6 +68,9 @@ void collect_line_hit(void* data, dGeomID o1, dGeomID o2)
     ctx->hits->push_back(h);
 }
 
+/// [m] each lane surface reaches this far beyond its half width (adjacent lanes overlap)
+constexpr double surface_overlap_m = 0.02;
+
 struct surface_context {
     dGeomID ray;
     bool hit = false;
@@ -228,9 +231,11 @@ void road_geometry::add_surface(const net_lane& lane)
         const vec2 d = lane.shape[i] - lane.shape[i - 1];
         const double len = d.norm();
         if (len < 1e-6) continue;
-        // Lengthened by a quarter width at both ends so that the pieces overlap at bends (no gaps outside).
+        // Lengthened by a quarter width at both ends so that the pieces overlap at bends (no gaps outside), and
+        // widened by 2 cm on each side: netconvert rounds shapes to 1 cm by default, so the centres of two 3.25 m
+        // lanes can lie 3.26 m apart, and a strip between them would be off the road.
         const vec2 mid = 0.5 * (lane.shape[i] + lane.shape[i - 1]);
-        dGeomID box = dCreateBox(surface_space_, len + 0.5 * lane.width_m, lane.width_m, 0.1);
+        dGeomID box = dCreateBox(surface_space_, len + 0.5 * lane.width_m, lane.width_m + 2 * surface_overlap_m, 0.1);
         dMatrix3 r;
         dRFromAxisAndAngle(r, 0, 0, 1, std::atan2(d.y(), d.x()));
         dGeomSetRotation(box, r);
