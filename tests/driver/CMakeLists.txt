@@ -1,6 +1,6 @@
 # driver/ suites (docs/driver.md "Tests"): the model on a point-mass/bicycle plant, the PRNG, manoeuvre files and
-# drive logs without any FMU; then driver.fmu through adas-cosim: record a city drive with real SUMO and replay it
-# bit for bit, and the replay errors.
+# drive logs without any FMU; the route mode's path on small nets; then driver.fmu through adas-cosim: record a city
+# drive with real SUMO and replay it bit for bit, and the replay errors.
 if(NOT TARGET adas_driver)
   return()
 endif()
@@ -18,6 +18,37 @@ adas_driver_test(test_driver_model test_driver_model.cpp)
 adas_driver_test(test_driver_prng test_prng.cpp)
 adas_driver_test(test_manoeuvres test_manoeuvres.cpp)
 adas_driver_test(test_drive_log test_drive_log.cpp)
+
+# Route mode on small nets built by netconvert (the options of tests/vehicle_dyn's nets): cross (from
+# tests/vehicle_dyn/nets) and this folder's motorway and block.
+find_program(NETCONVERT netconvert)
+if(NETCONVERT)
+  set(driver_net_dir ${CMAKE_CURRENT_BINARY_DIR}/nets)
+  set(driver_nets)
+  foreach(spec cross:${PROJECT_SOURCE_DIR}/tests/vehicle_dyn/nets motorway:${CMAKE_CURRENT_SOURCE_DIR}/nets
+               block:${CMAKE_CURRENT_SOURCE_DIR}/nets)
+    string(REPLACE ":" ";" spec ${spec})
+    list(GET spec 0 net)
+    list(GET spec 1 src)
+    add_custom_command(OUTPUT ${driver_net_dir}/${net}.net.xml
+      COMMAND ${CMAKE_COMMAND} -E make_directory ${driver_net_dir}
+      COMMAND ${CMAKE_COMMAND} -E env SUMO_HOME=/usr/share/sumo
+              ${NETCONVERT} --node-files ${src}/${net}.nod.xml --edge-files ${src}/${net}.edg.xml
+              --output-file ${driver_net_dir}/${net}.net.xml --offset.disable-normalization true --precision 4
+              --no-turnarounds true --no-warnings true
+      DEPENDS ${src}/${net}.nod.xml ${src}/${net}.edg.xml
+      COMMENT "netconvert driver test net ${net}" VERBATIM)
+    list(APPEND driver_nets ${driver_net_dir}/${net}.net.xml)
+  endforeach()
+  add_custom_target(driver_test_nets DEPENDS ${driver_nets})
+  foreach(t test_route_path)
+    adas_driver_test(${t} ${t}.cpp)
+    target_compile_definitions(${t} PRIVATE ADAS_DRIVER_TEST_NET_DIR="${driver_net_dir}")
+    add_dependencies(${t} driver_test_nets)
+  endforeach()
+else()
+  message(WARNING "netconvert not found (install sumo): the route mode tests of the driver are not built")
+endif()
 
 # End to end through the master: needs the driver FMU, and for the city drive traffic.fmu, vehicle.fmu and the nets.
 if(TARGET driver_fmu AND TARGET adas-cosim)
