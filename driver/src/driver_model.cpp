@@ -3,7 +3,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <limits>
 #include <numbers>
+
+#include "adas/core/error.h"
 
 namespace adas::driver {
 namespace {
@@ -30,9 +34,180 @@ double idm_acceleration(const driver_params& p, double v, double v0, double gap,
 }
 
 driver_model::driver_model(driver_params params, std::vector<manoeuvre> manoeuvres)
-    : p_(params), manoeuvres_(std::move(manoeuvres)), fired_(manoeuvres_.size(), false), rng_(params.seed),
-      lka_mode_(params.lka_mode)
+    : p_(std::move(params)), manoeuvres_(std::move(manoeuvres)), fired_(manoeuvres_.size(), false), rng_(p_.seed),
+      lka_mode_(p_.lka_mode)
 {
+    if (!p_.route_mode()) return;
+    for (double v : {p_.look_ahead_min, p_.max_lateral_accel, p_.lane_change_min_length})
+        if (!(v > 0)) throw adas::error("look_ahead_min, max_lateral_accel and lane_change_min_length must be positive");
+    if (!(p_.look_ahead_max >= p_.look_ahead_min))
+        throw adas::error("look_ahead_max (" + std::to_string(p_.look_ahead_max) + " m) must not be below look_ahead_min (" +
+                          std::to_string(p_.look_ahead_min) + " m)");
+    for (double v : {p_.look_ahead_base, p_.look_ahead_time, p_.lane_change_time, p_.lane_change_margin,
+                     p_.lka_off_before_turn, p_.lka_on_after})
+        if (!(v >= 0)) throw adas::error("look_ahead_base, look_ahead_time, lane_change_time, lane_change_margin, "
+                                         "lka_off_before_turn and lka_on_after must not be negative");
+    route_state r;
+    try {
+        r.net = std::make_shared<const vehicle::road_network>(vehicle::road_network::load(p_.net, p_.vclass));
+    } catch (const adas::error& e) {
+        throw adas::error(std::string("driver parameter net: ") + e.what());
+    }
+    try {
+        r.legs = vehicle::check_route(*r.net, split_route(p_.route));
+    } catch (const adas::error& e) {
+        throw adas::error(std::string("driver parameter route: ") + e.what());
+    }
+    route_ = std::move(r);
+    // Planned from the rightmost lane until the first step shows where the vehicle is.
+    plan_route(0, 0.0);
+    notes_.clear();
+}
+
+void driver_model::plan_route(int start_lane, double start_pos)
+{
+    route_state& r = *route_;
+    lane_change_rules rules;
+    rules.time_s = p_.lane_change_time;
+    rules.min_length_m = p_.lane_change_min_length;
+    rules.margin_m = p_.lane_change_margin;
+    rules.speed_factor = p_.speed_factor;
+    r.path = route_path::plan(*r.net, r.legs, start_lane, start_pos, rules);
+    for (const auto& n : r.path.notes()) notes_.push_back("route: " + n);
+    // The LKA of the ADAS keeps a lane by its lines: off where the path leaves them (lane changes, junctions, just
+    // before a turn), back on after lka_on_after metres of a normal lane.
+    r.lka_off.clear();
+    for (const path_piece& pc : r.path.pieces()) {
+        if (pc.what == path_piece::kind::lane) continue;
+        const double before = pc.what == path_piece::kind::internal && pc.turn ? p_.lka_off_before_turn : 0.0;
+        r.lka_off.emplace_back(pc.begin_m - before, pc.end_m + p_.lka_on_after);
+    }
+    std::sort(r.lka_off.begin(), r.lka_off.end());
+    std::vector<std::pair<double, double>> merged;
+    for (const auto& iv : r.lka_off) {
+        if (!merged.empty() && iv.first <= merged.back().second) merged.back().second = std::max(merged.back().second, iv.second);
+        else merged.push_back(iv);
+    }
+    r.lka_off = std::move(merged);
+    diag_.route_length = r.path.length();
+}
+
+void driver_model::locate(const driver_inputs& in)
+{
+    route_state& r = *route_;
+    const vec2 dir(std::cos(in.yaw), std::sin(in.yaw));
+    const vec2 cg(in.x, in.y);
+    const vec2 front = cg + p_.front_axle_offset * dir, rear = cg - (p_.wheelbase - p_.front_axle_offset) * dir;
+    path_projection pf, pr;
+    if (!r.located) {
+        // The first step: which lane of the first edge the vehicle is on decides the lane plan.
+        const vehicle::net_edge& first = r.net->edges()[r.legs.front().edge];
+        const lane_position lp = locate_on_edge(*r.net, first, front);
+        if (!(lp.distance_m <= 10.0)) {
+            char where[96];
+            std::snprintf(where, sizeof where, "(%.1f, %.1f) is %.0f m", front.x(), front.y(), lp.distance_m);
+            throw adas::error(std::string("driver: the vehicle's measuring point ") + where + " from the route's first "
+                              "edge '" + first.id + "': start the vehicle on it (vehicle parameter start_edge=" + first.id +
+                              ") and connect the vehicle's x, y and yaw to the driver's");
+        }
+        plan_route(lp.lane, lp.pos_m);
+        // search the first edge and its junction only: a route may come back past its start
+        double first_end = r.path.pieces().front().end_m;
+        for (const path_piece& pc : r.path.pieces())
+            if (pc.leg == 0) first_end = pc.end_m;
+        pf = r.path.project(front, 0.0, first_end);
+        pr = r.path.project(rear, 0.0, first_end);
+        r.located = true;
+    } else {
+        // Monotone: from the last station forward, within what the vehicle can cover in a step and more; a junction
+        // or a later part of the route that passes close by is never reached.
+        const double window = 10.0 + std::max(in.speed, 0.0) * 1.0;
+        pf = r.path.project(front, r.s_front, r.s_front + window);
+        pr = r.path.project(rear, r.s_rear, r.s_rear + window);
+    }
+    r.s_front = pf.station_m;
+    r.s_rear = pr.station_m;
+    diag_.path_offset = pf.offset_m;
+    diag_.route_progress = r.s_front;
+    diag_.lane_changing = r.path.piece_at(r.s_front).what == path_piece::kind::lane_change;
+    diag_.turns_done = r.path.turns_before(r.s_front);
+}
+
+double driver_model::route_target(double v, double& approach)
+{
+    // The speed allowed at station s: the lane's limit (speed_factor of it) and the curve speed.
+    const route_state& r = *route_;
+    const route_path& path = r.path;
+    auto limit_at = [&](double s) {
+        double lim = p_.speed_factor * path.piece_at(s).speed_mps;
+        const double k = std::abs(path.curvature_at(s));
+        if (k > 1e-9) lim = std::min(lim, std::sqrt(p_.max_lateral_accel / k));
+        return lim;
+    };
+    // Where the car is (rear axle to a little ahead of the front): the target of the free-road term.
+    constexpr double near = 5.0;
+    const double here_end = std::min(r.s_front + near, path.length());
+    double v0 = limit_at(here_end);
+    for (double s = std::min(r.s_rear, here_end); s < here_end; s += 1.0) v0 = std::min(v0, limit_at(s));
+    // Ahead: a lower limit or a curve at distance d is reached at its speed v_k by braking with b; the term
+    // −b·r², r = (v² − v_k²)/(2·b·d) the deceleration needed in units of b, settles at r = 1 (dr/dt ∝ r(1 − r)),
+    // so the car arrives at v_k braking with b (IDM's intelligent braking, per point).
+    const double b = p_.comfort_decel;
+    const double horizon = std::min(here_end + v * v / (2.0 * b) + 50.0, path.length());
+    double envelope = v0, r_max = 0.0;
+    for (double d = 1.0; here_end + d <= horizon; d += 1.0) {
+        const double vk = limit_at(here_end + d);
+        envelope = std::min(envelope, std::sqrt(vk * vk + 2.0 * b * d));
+        if (v > vk) r_max = std::max(r_max, (v * v - vk * vk) / (2.0 * b * d));
+    }
+    approach = r_max > 0 ? -b * r_max * r_max : std::numeric_limits<double>::infinity();
+    diag_.curve_speed = envelope;
+    return v0;
+}
+
+double driver_model::route_lateral(sim_time t, sim_duration h, const driver_inputs& in)
+{
+    // Pure pursuit from the rear axle to the path point look-ahead L further along (arc length), L growing with
+    // speed: the loop's natural frequency ≈ √2·v/L stays below what a 0.3 s reaction delay destabilises (with a
+    // fixed 10 m preview it grows with v: test_driver_route "FixedPreviewOscillates…").
+    route_state& r = *route_;
+    const double hs = to_seconds(h);
+    const double v = std::max(in.speed, 0.0);
+    const double look = clamp(p_.look_ahead_base + p_.look_ahead_time * v, p_.look_ahead_min, p_.look_ahead_max);
+    const vec2 dir(std::cos(in.yaw), std::sin(in.yaw));
+    const vec2 rear = vec2(in.x, in.y) - (p_.wheelbase - p_.front_axle_offset) * dir;
+    const vec2 d = r.path.point_at(r.s_rear + look) - rear;
+    pursuit_percept now;
+    // In a curve of radius R the rear axle runs R − √(R² − wheelbase²) inside the front axle's circle: aiming the
+    // rear axle that much inside keeps the front axle (the measuring point, the wheels a person steers) on the path.
+    const double k = r.path.curvature_at(r.s_front);
+    const double wk = std::min(std::abs(k) * p_.wheelbase, 0.95);
+    const double inside = wk > 1e-9 ? std::copysign((1.0 - std::sqrt(1.0 - wk * wk)) / (wk / p_.wheelbase), k) : 0.0;
+    now.goal_y = -dir.y() * d.x() + dir.x() * d.y() + inside;
+    now.goal_d = std::max(d.norm(), 0.5);
+
+    // Reaction delay, drift and noise as in lane mode: the goal is seen reaction_delay late and aimed at with a
+    // slow drift and a random wander to the side.
+    const auto delay_steps = static_cast<std::size_t>(std::llround(std::max(p_.reaction_delay, 0.0) / hs));
+    r.delay_line.push_back(now);
+    while (r.delay_line.size() > delay_steps + 1) r.delay_line.pop_front();
+    const pursuit_percept& seen = r.delay_line.front();
+    const double z = rng_.normal();
+    if (p_.noise_time > 0) noise_ += -noise_ * hs / p_.noise_time + p_.noise_std * std::sqrt(2.0 * hs / p_.noise_time) * z;
+    const double ts = to_seconds(t + h);
+    const double drift = p_.drift_period > 0 ? p_.drift_amplitude * std::sin(2.0 * std::numbers::pi * ts / p_.drift_period) : 0.0;
+    const double curvature = 2.0 * (seen.goal_y + drift + noise_) / (seen.goal_d * seen.goal_d);
+    steer_ = clamp(std::atan(p_.wheelbase * curvature), -p_.max_steer, p_.max_steer);
+    return steer_;
+}
+
+int driver_model::route_lka_mode() const
+{
+    const auto& off = route_->lka_off;
+    const double s = route_->s_front;
+    const auto it = std::upper_bound(off.begin(), off.end(), s, [](double v, const auto& iv) { return v < iv.first; });
+    if (it != off.begin() && s <= std::prev(it)->second) return 0;
+    return lka_mode_;
 }
 
 drive_sample driver_model::initial_outputs(sim_time start) const
@@ -75,11 +250,18 @@ double driver_model::longitudinal(const driver_inputs& in)
 {
     const double v = std::max(in.speed, 0.0);
     double v0 = in.speed_limit > 0 ? p_.speed_factor * in.speed_limit : p_.default_speed;
+    double approach = std::numeric_limits<double>::infinity(); // route mode: lower limits and curves ahead
+    if (route_) {
+        // the net's lane speeds and curves; the traffic's speed limit too when it is lower (a variable sign)
+        v0 = route_target(v, approach);
+        if (in.speed_limit > 0) v0 = std::min(v0, p_.speed_factor * in.speed_limit);
+    }
     if (speed_override_) v0 = override_speed_;
     if (stop_) v0 = 0.0;
     diag_.target_speed = v0;
     // Free road; a target of (almost) zero brakes gently in proportion to the speed instead (IDM needs v0 > 0).
     double a = v0 >= 0.1 ? idm_acceleration(p_, v, v0, -1.0, 0.0) : -std::min(p_.comfort_decel, v);
+    if (route_ && !stop_) a = std::min(a, approach);
     const double v_interact = std::max(v0, 1.0);
     if (in.leader_gap >= 0) a = std::min(a, idm_acceleration(p_, v, v_interact, in.leader_gap, in.leader_speed));
     diag_.stopping_for_light = false;
@@ -95,16 +277,28 @@ double driver_model::longitudinal(const driver_inputs& in)
             diag_.stopping_for_light = true;
         }
     }
+    if (in.yield_dist >= 0) {
+        // Giving way at the next junction is a red light: stopped for when it can be done with up to 2.5 b.
+        const double d = in.yield_dist - p_.stop_margin;
+        if (v * v / (2.0 * std::max(d, 0.01)) <= 2.5 * p_.comfort_decel)
+            a = std::min(a, idm_acceleration(p_, v, v_interact, d + p_.min_gap, 0.0));
+    }
+    // Route mode knows the end of the route from its path (the traffic's route_left, when given, as well).
+    double route_left = in.route_left;
+    if (route_) {
+        const double own = std::max(route_->path.length() - route_->s_front, 0.0);
+        route_left = in.route_left >= 0 ? std::min(own, in.route_left) : own;
+    }
     diag_.stopping_for_route_end = route_completed_;
     if (route_completed_) {
         // the drive is over: it stays even if route_left drops out for a while (SUMO teleports an ego standing for
         // its time-to-teleport, and the traffic tool adds it again a step later)
         a = std::min(a, -std::min(p_.comfort_decel, v));
-    } else if (in.route_left >= 0) {
+    } else if (route_left >= 0) {
         // The end of the route (e.g. the map's edge: beyond it the road leads into a junction the driver cannot
         // turn in, or nowhere) is a standing obstacle route_end_margin before it, like a red light, but the car
         // always stops there, harder than comfortably if it must, and stays.
-        const double d = in.route_left - p_.route_end_margin;
+        const double d = route_left - p_.route_end_margin;
         const double a_end = idm_acceleration(p_, v, v_interact, d + p_.min_gap, 0.0);
         if (a_end < a) {
             diag_.stopping_for_route_end = a_end < 0 || (v < 0.3 && a_end < 0.2); // braking, or held there
@@ -112,6 +306,7 @@ double driver_model::longitudinal(const driver_inputs& in)
             a = a_end;
         }
     }
+    diag_.route_done = route_ && route_completed_;
     a = std::max(a, -p_.brake_decel);
     diag_.accel_cmd = a;
     return a;
@@ -141,7 +336,7 @@ double driver_model::road_angle(sim_duration h, const driver_inputs& in)
     return wrap(dir_ - in.yaw);
 }
 
-double driver_model::lateral(sim_time t, sim_duration h, const driver_inputs& in)
+driver_model::percept driver_model::perceive(sim_duration h, const driver_inputs& in)
 {
     // a plausible width only: at a junction's edge both "lines" may be centimetres apart
     if (in.lane_width >= 2.0 && in.lane_width <= 5.0) last_lane_width_ = in.lane_width;
@@ -166,6 +361,13 @@ double driver_model::lateral(sim_time t, sim_duration h, const driver_inputs& in
         now.has_angle = in.road_angle_valid;
     }
     diag_.lateral_error = now.seen ? -now.centre : 0.0;
+    return now;
+}
+
+double driver_model::lateral(sim_time t, sim_duration h, const driver_inputs& in)
+{
+    const percept now = perceive(h, in);
+    const double w = last_lane_width_ > 0 ? last_lane_width_ : p_.lane_width; // as perceive() took it
 
     // Reaction delay: act on what was seen delay steps ago (the first percept until the line has filled).
     const double hs = to_seconds(h);
@@ -234,6 +436,7 @@ drive_sample driver_model::step(sim_time t, sim_duration h, const driver_inputs&
     const double v = in.speed;
     diag_.distance += std::max(v, 0.0) * hs;
     apply_manoeuvres(t_end);
+    if (route_) locate(in);
 
     const double a = longitudinal(in);
     // Pedals: feed-forward of the wanted acceleration plus a P term on a reference speed integrated from it (so
@@ -258,9 +461,14 @@ drive_sample driver_model::step(sim_time t, sim_duration h, const driver_inputs&
         s.throttle = pulse_value_;
         s.brake = 0.0;
     }
-    s.steer_driver = lateral(t, h, in);
+    if (route_) {
+        perceive(h, in); // lateral_error from the lines, for plots
+        s.steer_driver = route_lateral(t, h, in);
+    } else {
+        s.steer_driver = lateral(t, h, in);
+    }
     s.gear_cmd = gears(t, in, s.throttle);
-    s.lka_mode = lka_mode_;
+    s.lka_mode = route_ ? route_lka_mode() : lka_mode_;
     s.lane_select = lane_select_;
     return s;
 }

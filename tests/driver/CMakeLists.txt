@@ -1,6 +1,7 @@
 # driver/ suites (docs/driver.md "Tests"): the model on a point-mass/bicycle plant, the PRNG, manoeuvre files and
-# drive logs without any FMU; the route mode's path on small nets; then driver.fmu through adas-cosim: record a city
-# drive with real SUMO and replay it bit for bit, and the replay errors.
+# drive logs without any FMU; the route mode's path and its closed loop on small nets; then driver.fmu through
+# adas-cosim: record a city drive with real SUMO and replay it bit for bit, the replay errors, a route through the
+# city with the ODE vehicle.
 if(NOT TARGET adas_driver)
   return()
 endif()
@@ -41,7 +42,7 @@ if(NETCONVERT)
     list(APPEND driver_nets ${driver_net_dir}/${net}.net.xml)
   endforeach()
   add_custom_target(driver_test_nets DEPENDS ${driver_nets})
-  foreach(t test_route_path)
+  foreach(t test_route_path test_driver_route)
     adas_driver_test(${t} ${t}.cpp)
     target_compile_definitions(${t} PRIVATE ADAS_DRIVER_TEST_NET_DIR="${driver_net_dir}")
     add_dependencies(${t} driver_test_nets)
@@ -55,7 +56,8 @@ if(TARGET driver_fmu AND TARGET adas-cosim)
   adas_driver_test(test_driver_fmu test_driver_fmu.cpp)
   add_dependencies(test_driver_fmu driver_fmu adas-cosim clock_fmu gain_fmu integrator_fmu) # + examples/chain.ssd
   if(TARGET traffic_fmu AND TARGET vehicle_fmu AND TARGET sumo_nets)
-    target_compile_definitions(test_driver_fmu PRIVATE ADAS_DRIVER_TEST_CITY=1)
+    target_compile_definitions(test_driver_fmu PRIVATE ADAS_DRIVER_TEST_CITY=1
+      ADAS_DRIVER_TEST_CITY_NET="${CMAKE_BINARY_DIR}/sumo_nets/city/city.net.xml")
     add_dependencies(test_driver_fmu traffic_fmu vehicle_fmu sumo_nets)
   endif()
 endif()

@@ -1,16 +1,22 @@
 #pragma once
 /// The driver model (docs/driver.md "Model"): IDM car following under a target speed taken from the speed limit,
 /// stops at red lights, pure-pursuit lane keeping with human imperfection (reaction delay, slow drift, seeded
-/// noise), rpm-based gear shifts, and scripted manoeuvres. Deterministic: the same parameters, seed and inputs
-/// give bit-identical outputs.
+/// noise), rpm-based gear shifts, and scripted manoeuvres. With a net and a route it drives that route instead of
+/// following the lane lines (docs/driver.md "Route mode"). Deterministic: the same parameters, seed and inputs give
+/// bit-identical outputs.
 #include <cstdint>
 #include <deque>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "adas/core/time.h"
 #include "adas/driver/drive_log.h"
 #include "adas/driver/manoeuvre.h"
 #include "adas/driver/prng.h"
+#include "adas/driver/route_path.h"
 
 namespace adas::driver {
 
@@ -54,6 +60,22 @@ struct driver_params {
     double min_gear_time = 1.0;     ///< [s] between gear commands
     int max_gear = 6;
     int lka_mode = 1;               ///< initial LKA mode: 0 off, 1 keep centre, 2 avoid departure
+    // route mode (docs/driver.md "Route mode"): on when net and route are both non-empty
+    std::string net;                ///< path of a SUMO .net.xml, as given (absolute or relative to the working directory)
+    std::string route;              ///< the route's edge ids separated by spaces, as SUMO writes them
+    std::string vclass = "passenger"; ///< SUMO vehicle class: which lanes the vehicle may use
+    double front_axle_offset = 1.2; ///< [m] the measuring point (front axle) ahead of the centre of gravity (x, y)
+    double max_lateral_accel = 2.0; ///< [m/s²] curve speed sqrt(max_lateral_accel / curvature)
+    double look_ahead_base = 2.0;   ///< [m] pure pursuit look-ahead from the rear axle:
+    double look_ahead_time = 0.9;   ///< [s]   L = clamp(look_ahead_base + look_ahead_time · v, min, max)
+    double look_ahead_min = 5.0;    ///< [m]
+    double look_ahead_max = 60.0;   ///< [m]
+    double lane_change_time = 3.0;  ///< [s] a lane change takes this long at the lane's speed ...
+    double lane_change_min_length = 25.0; ///< [m] ... but at least this distance
+    double lane_change_margin = 15.0;     ///< [m] and is finished this far before the stop line
+    double lka_off_before_turn = 20.0;    ///< [m] LKA off this far before a turning connection (and in junctions, lane changes)
+    double lka_on_after = 10.0;           ///< [m] LKA back on after this much of a normal lane
+    bool route_mode() const { return !net.empty() && !route.empty(); }
 };
 
 /// What the driver perceives at a step (the FMU inputs; -1 marks "none" as in the signal contract).
@@ -75,6 +97,9 @@ struct driver_inputs {
     double engine_rpm = 0.0;
     int gear = 0;
     bool clutch_released = true;
+    double x = 0.0;                 ///< [m] centre of gravity in net coordinates (route mode)
+    double y = 0.0;
+    double yield_dist = -1.0;       ///< [m] to the stop line where the ego must give way now; < 0 none
 };
 
 /// The model's internals at the last step, for plots and tests.
@@ -85,6 +110,14 @@ struct driver_diagnostics {
     double distance = 0.0;          ///< [m] travelled
     bool stopping_for_light = false;
     bool stopping_for_route_end = false; ///< the end of the route brakes the car, or it has stopped there for good
+    // route mode (0 otherwise)
+    double path_offset = 0.0;       ///< [m] measuring point left of the path's centre line (true, not perceived)
+    double route_length = 0.0;      ///< [m] of the path
+    double route_progress = 0.0;    ///< [m] station of the measuring point along the path
+    bool route_done = false;        ///< stopped at the end of the route
+    bool lane_changing = false;     ///< on a lane change of the path
+    int turns_done = 0;             ///< junction turns completed
+    double curve_speed = 0.0;       ///< [m/s] the speed allowed by the limits and curves ahead, with braking distance
 };
 
 /// The intelligent driver model's acceleration for speed v, desired speed v0 (> 0), and a leader at gap s (< 0:
@@ -104,6 +137,10 @@ public:
     const driver_diagnostics& diagnostics() const { return diag_; }
     /// The parameters it was built with.
     const driver_params& params() const { return p_; }
+    /// Route mode: the path driven (planned again at the first step from where the vehicle is); nullptr otherwise.
+    const route_path* path() const { return route_ ? &route_->path : nullptr; }
+    /// What the model has to say since the last call (a lane change squeezed into a short edge …); emptied.
+    std::vector<std::string> take_notes() { return std::exchange(notes_, {}); }
 
 private:
     struct percept {
@@ -114,10 +151,30 @@ private:
         int lane_index = -1;
     };
     double road_angle(sim_duration h, const driver_inputs& in);
+    percept perceive(sim_duration h, const driver_inputs& in); ///< the lane camera's percept; sets lateral_error
     void apply_manoeuvres(sim_time t_end);
     double longitudinal(const driver_inputs& in);
     double lateral(sim_time t, sim_duration h, const driver_inputs& in);
     int gears(sim_time t, const driver_inputs& in, double throttle);
+    // route mode
+    struct pursuit_percept {
+        double goal_y = 0.0;  ///< the look-ahead point left of the vehicle (rear axle frame)
+        double goal_d = 1.0;  ///< its distance from the rear axle
+    };
+    struct route_state {
+        std::shared_ptr<const vehicle::road_network> net;
+        std::vector<vehicle::route_leg> legs;
+        route_path path;
+        std::vector<std::pair<double, double>> lka_off; ///< station intervals with the LKA off, sorted, disjoint
+        bool located = false;
+        double s_front = 0.0, s_rear = 0.0; ///< stations of the measuring point and the rear axle
+        std::deque<pursuit_percept> delay_line;
+    };
+    void plan_route(int start_lane, double start_pos);
+    void locate(const driver_inputs& in);
+    double route_target(double v, double& approach);
+    double route_lateral(sim_time t, sim_duration h, const driver_inputs& in);
+    int route_lka_mode() const;
 
     driver_params p_;
     std::vector<manoeuvre> manoeuvres_;
@@ -141,6 +198,8 @@ private:
     double override_speed_ = 0.0;
     double pulse_value_ = 0.0;
     sim_time pulse_end_{};
+    std::optional<route_state> route_;
+    std::vector<std::string> notes_;
 };
 
 } // namespace adas::driver
