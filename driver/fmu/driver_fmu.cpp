@@ -33,24 +33,35 @@ enum real_vr {
     TARGET_SPEED, ACCEL_CMD, LATERAL_ERROR, DISTANCE,
     // added later, appended so that the value references above stay: an input and a parameter
     ROUTE_LEFT, ROUTE_END_MARGIN,
+    // route mode (docs/driver.md "Route mode"): inputs, parameters, locals
+    X, Y, YIELD_DIST,
+    FRONT_AXLE_OFFSET, MAX_LATERAL_ACCEL, LOOK_AHEAD_BASE, LOOK_AHEAD_TIME, LOOK_AHEAD_MIN, LOOK_AHEAD_MAX,
+    LANE_CHANGE_TIME, LANE_CHANGE_MIN_LENGTH, LANE_CHANGE_MARGIN, LKA_OFF_BEFORE_TURN, LKA_ON_AFTER,
+    PATH_OFFSET, ROUTE_LENGTH, ROUTE_PROGRESS, CURVE_SPEED,
     N_REALS
 };
 enum integer_vr {
     TLS_STATE, GEAR, LANE_INDEX, EXT_LKA_MODE, EXT_LANE_SELECT, EXT_GEAR_CMD,
     LKA_MODE, LANE_SELECT, GEAR_CMD,
     SEED, MAX_GEAR, LKA_MODE_DEFAULT,
+    TURNS_DONE, // route mode, a local
     N_INTEGERS
 };
 enum boolean_vr {
-    ROAD_ANGLE_VALID, CLUTCH_RELEASED, AUTO_SHIFT, HEADING_HOLD, STOPPING_FOR_LIGHT, STOPPING_FOR_ROUTE_END, N_BOOLEANS
+    ROAD_ANGLE_VALID, CLUTCH_RELEASED, AUTO_SHIFT, HEADING_HOLD, STOPPING_FOR_LIGHT, STOPPING_FOR_ROUTE_END,
+    ROUTE_DONE, LANE_CHANGING, // route mode, locals
+    N_BOOLEANS
 };
-enum string_vr { MODE, SOURCE, MANOEUVRES, DRIVE_LOG, SCENARIO, N_STRINGS };
+enum string_vr { MODE, SOURCE, MANOEUVRES, DRIVE_LOG, SCENARIO, NET, ROUTE, VCLASS, N_STRINGS };
 
 enum class causality { parameter, input, output, local };
 
 /// Which causality each value reference has: what may be set when.
 causality real_causality(unsigned vr)
 {
+    if (vr >= PATH_OFFSET) return causality::local;
+    if (vr >= FRONT_AXLE_OFFSET) return causality::parameter;
+    if (vr >= X) return causality::input;
     if (vr == ROUTE_LEFT) return causality::input;
     if (vr == ROUTE_END_MARGIN) return causality::parameter;
     if (vr <= EXT_STEER) return causality::input;
@@ -60,6 +71,7 @@ causality real_causality(unsigned vr)
 }
 causality integer_causality(unsigned vr)
 {
+    if (vr == TURNS_DONE) return causality::local;
     if (vr <= EXT_GEAR_CMD) return causality::input;
     if (vr <= GEAR_CMD) return causality::output;
     return causality::parameter;
@@ -76,7 +88,7 @@ causality boolean_causality(unsigned vr)
 constexpr double real_start[N_REALS] = {0, 0, -1, 0, -1, -1, -1, -1, 0, 0, 0, 0, 0, 0}; // the inputs; the rest 0
 constexpr int integer_start[N_INTEGERS] = {0, 0, -1, 1, 0, 0, 1, 0, 0};
 constexpr bool boolean_start[N_BOOLEANS] = {false, true};
-const char* const string_start[N_STRINGS] = {"model", "model", "", "", ""};
+const char* const string_start[N_STRINGS] = {"model", "model", "", "", "", "", "", "passenger"};
 
 /// The Real parameters and the model parameter each one sets; their start values are the model's defaults.
 struct real_parameter {
@@ -97,6 +109,12 @@ constexpr real_parameter real_parameters[] = {
     {NOISE_TIME, &driver_params::noise_time}, {SHIFT_UP_RPM, &driver_params::shift_up_rpm},
     {SHIFT_DOWN_RPM, &driver_params::shift_down_rpm}, {MIN_GEAR_TIME, &driver_params::min_gear_time},
     {ANGLE_GATE, &driver_params::angle_gate}, {ROUTE_END_MARGIN, &driver_params::route_end_margin},
+    {FRONT_AXLE_OFFSET, &driver_params::front_axle_offset}, {MAX_LATERAL_ACCEL, &driver_params::max_lateral_accel},
+    {LOOK_AHEAD_BASE, &driver_params::look_ahead_base}, {LOOK_AHEAD_TIME, &driver_params::look_ahead_time},
+    {LOOK_AHEAD_MIN, &driver_params::look_ahead_min}, {LOOK_AHEAD_MAX, &driver_params::look_ahead_max},
+    {LANE_CHANGE_TIME, &driver_params::lane_change_time}, {LANE_CHANGE_MIN_LENGTH, &driver_params::lane_change_min_length},
+    {LANE_CHANGE_MARGIN, &driver_params::lane_change_margin}, {LKA_OFF_BEFORE_TURN, &driver_params::lka_off_before_turn},
+    {LKA_ON_AFTER, &driver_params::lka_on_after},
 };
 
 // The co-simulation state machine (FMI 2.0 §4.2.4), as bits so a function lists where it may be called.
@@ -129,6 +147,7 @@ struct instance {
     {
         for (unsigned k = 0; k < N_REALS; ++k) r[k] = real_start[k];
         r[ROUTE_LEFT] = -1; // unknown: no end of the route
+        r[YIELD_DIST] = -1; // none
         for (unsigned k = 0; k < N_INTEGERS; ++k) i[k] = integer_start[k];
         for (unsigned k = 0; k < N_BOOLEANS; ++k) b[k] = boolean_start[k];
         for (unsigned k = 0; k < N_STRINGS; ++k) s[k] = string_start[k];
@@ -182,6 +201,9 @@ driver_params params_of(const instance& c)
     p.lka_mode = c.i[LKA_MODE_DEFAULT];
     p.auto_shift = c.b[AUTO_SHIFT];
     p.heading_hold = c.b[HEADING_HOLD];
+    p.net = c.s[NET];
+    p.route = c.s[ROUTE];
+    p.vclass = c.s[VCLASS];
     for (double v : {p.max_accel, p.comfort_decel, p.throttle_accel, p.brake_decel, p.wheelbase})
         if (!(v > 0)) throw adas::error("max_accel, comfort_decel, throttle_accel, brake_decel and wheelbase must be positive");
     if (p.lka_mode < 0 || p.lka_mode > 2) throw adas::error("lka_mode_default must be 0, 1 or 2");
@@ -250,7 +272,13 @@ void prepare(instance& c)
     } else {
         std::vector<manoeuvre> script;
         if (!c.s[MANOEUVRES].empty()) script = load_manoeuvres(c.s[MANOEUVRES]);
-        c.model.emplace(params_of(c), std::move(script));
+        if (c.s[NET].empty() != c.s[ROUTE].empty())
+            c.log(fmi2Warning, "logStatusWarning",
+                  std::string("parameter ") + (c.s[NET].empty() ? "route" : "net") + " is set but " +
+                      (c.s[NET].empty() ? "net" : "route") + " is empty: route mode needs both (the driver follows the "
+                      "lane lines)");
+        c.model.emplace(params_of(c), std::move(script)); // route mode: reads the net and checks the route
+        c.r[ROUTE_LENGTH] = c.model->diagnostics().route_length;
         if (c.mode == instance::mode_kind::record) {
             // Fail now, not at the first step, if the log cannot be written (the header needs the step: later).
             std::FILE* f = std::fopen(c.s[DRIVE_LOG].c_str(), "w");
@@ -319,6 +347,9 @@ void do_step(instance& c, adas::sim_time t, adas::sim_duration h)
         in.yaw = c.r[YAW];
         in.gear = c.i[GEAR];
         in.clutch_released = c.b[CLUTCH_RELEASED];
+        in.x = c.r[X];
+        in.y = c.r[Y];
+        in.yield_dist = c.r[YIELD_DIST];
         out = c.model->step(t, h, in); // the model runs even for external outputs: its diagnostics stay live
         if (c.external) out = external_sample(c, t_end);
         const auto& d = c.model->diagnostics();
@@ -328,6 +359,14 @@ void do_step(instance& c, adas::sim_time t, adas::sim_duration h)
         c.r[DISTANCE] = d.distance;
         c.b[STOPPING_FOR_LIGHT] = d.stopping_for_light;
         c.b[STOPPING_FOR_ROUTE_END] = d.stopping_for_route_end;
+        c.r[PATH_OFFSET] = d.path_offset;
+        c.r[ROUTE_LENGTH] = d.route_length;
+        c.r[ROUTE_PROGRESS] = d.route_progress;
+        c.r[CURVE_SPEED] = d.curve_speed;
+        c.b[ROUTE_DONE] = d.route_done;
+        c.b[LANE_CHANGING] = d.lane_changing;
+        c.i[TURNS_DONE] = d.turns_done;
+        for (const auto& note : c.model->take_notes()) c.log(fmi2Warning, "logStatusWarning", note);
         if (c.mode == instance::mode_kind::record) {
             if (!c.writer) {
                 // The header needs the step, known at the first step: the initial row is written with it.
@@ -450,6 +489,13 @@ ADAS_FMI2_EXPORT fmi2Status fmi2EnterInitializationMode(fmi2Component comp)
     auto* c = static_cast<instance*>(comp);
     if (!allowed(c, "fmi2EnterInitializationMode", INSTANTIATED)) return fmi2Error;
     c->st = INIT;
+    // Route mode reads its net and checks its route here, so that a missing file or a wrong edge fails now
+    // (prepared again at the end of initialisation if a parameter changes meanwhile).
+    if (!c->s[NET].empty() && !c->s[ROUTE].empty() && c->s[MODE] != "replay")
+        return guarded(c, [&] {
+            prepare(*c);
+            return fmi2OK;
+        });
     return fmi2OK;
 }
 

@@ -1,9 +1,13 @@
 // driver.fmu through the real adas-cosim binary: the acceptance drive (record 20 s of the city with SUMO traffic,
 // replay it, whole results.csv byte for byte), replay as a scenario swap (another vehicle behind the same recorded
 // driver), and every replay error: another step, a log that ends early, corrupt and truncated rows, another format
-// version, another start time, no or two driver components, missing parameters, a bad manoeuvre file.
+// version, another start time, no or two driver components, missing parameters, a bad manoeuvre file. Route mode:
+// its parameters, its errors at initialisation, and a 1.56 km route through the city with the ODE vehicle.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -14,6 +18,7 @@
 
 #include "adas/driver/driver_model.h"
 #include "support/process.h"
+#include "support/results_csv.h"
 #include "support/temp_dir.h"
 
 namespace {
@@ -400,6 +405,53 @@ TEST(DriverFmu, AFailedInitialisationShowsItsCauseFirstAndNoTerminateComplaint)
         << r.output;
 }
 
+TEST(DriverFmu, RouteModeParametersStartAtTheModelDefaults)
+{
+    const auto r = run_command(cosim() + " inspect " + fmu("driver"));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    std::map<std::string, std::vector<std::string>> vars; // name → words of its line
+    for (const auto& l : lines(r.output)) {
+        std::istringstream in(l);
+        std::vector<std::string> w;
+        for (std::string t; in >> t;) w.push_back(t);
+        if (!w.empty()) vars[w[0]] = w;
+    }
+    const adas::driver::driver_params d;
+    const std::map<std::string, double> want = {
+        {"front_axle_offset", d.front_axle_offset}, {"max_lateral_accel", d.max_lateral_accel},
+        {"look_ahead_base", d.look_ahead_base}, {"look_ahead_time", d.look_ahead_time},
+        {"look_ahead_min", d.look_ahead_min}, {"look_ahead_max", d.look_ahead_max},
+        {"lane_change_time", d.lane_change_time}, {"lane_change_min_length", d.lane_change_min_length},
+        {"lane_change_margin", d.lane_change_margin}, {"lka_off_before_turn", d.lka_off_before_turn},
+        {"lka_on_after", d.lka_on_after}};
+    for (const auto& [name, value] : want) {
+        ASSERT_TRUE(vars.count(name) && vars[name].size() > 6 && vars[name][3] == "parameter") << name;
+        EXPECT_DOUBLE_EQ(std::stod(vars[name][6]), value) << name;
+    }
+    EXPECT_EQ(vars["vclass"].at(6), d.vclass);
+    for (const char* s : {"net", "route", "vclass"}) EXPECT_EQ(vars[s].at(2), "String") << s;
+    for (const char* in : {"x", "y", "yield_dist"}) EXPECT_EQ(vars[in].at(3), "input") << in;
+    EXPECT_EQ(vars["yield_dist"].at(6), "-1.0");
+    for (const char* l : {"path_offset", "route_length", "route_progress", "route_done", "lane_changing", "turns_done",
+                          "curve_speed"})
+        EXPECT_EQ(vars[l].at(3), "local") << l;
+    // appended: the value references of the variables before route mode kept theirs
+    EXPECT_EQ(vars["route_end_margin"].at(1), "48");
+    EXPECT_EQ(vars["x"].at(1), "49");
+    EXPECT_EQ(vars["stopping_for_route_end"].at(1), "5");
+}
+
+TEST(DriverFmu, AMissingNetFailsTheInitialisationNamingTheFile)
+{
+    temp_dir dir;
+    const auto r = run(driver_only(dir), dir, "a", "--param driver.net=" + (dir / "nowhere.net.xml").string() +
+                                                       " --param 'driver.route=a b'");
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("driver parameter net: " + (dir / "nowhere.net.xml").string() + ": cannot open the SUMO network"),
+              std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("fmi2EnterInitializationMode failed at t=0 s"), std::string::npos) << r.output;
+}
+
 #ifdef ADAS_DRIVER_TEST_CITY
 namespace {
 
@@ -452,6 +504,141 @@ TEST(CityDrive, ReplayKeepsTheDriverWhateverElseChanges)
     for (const char* out : {"driver.throttle", "driver.brake", "driver.steer_driver", "driver.lka_mode", "driver.lane_select"})
         EXPECT_TRUE(a[out] == b[out]) << out;
     EXPECT_FALSE(a["vehicle.speed"] == b["vehicle.speed"]);
+}
+
+namespace {
+
+/// The route of RouteDrive: east on the 50 km/h street n3_5 … n7_5, right onto the arterial (landing in its right
+/// lane), a change to the left lane for the left turn at n7_3, a change back to the right lane for the right turn
+/// at n8_3 into the local street n8_3-n8_2: 1.56 km, 3 turns, 2 lane changes; no traffic, so no lights.
+const std::string city_route = "n3_5-n4_5 n4_5-n5_5 n5_5-n6_5 n6_5-n7_5 n7_5-n7_4 n7_4-n7_3 n7_3-n8_3 n8_3-n8_2";
+
+/// The ODE car on the route's first edge and the driver in route mode, driver-only (no traffic); the driver's
+/// measuring point is the car's front axle (its camera, 1.05 m ahead of the centre of gravity).
+std::filesystem::path city_route_system(const temp_dir& dir, const std::string& route = city_route)
+{
+    const std::string net = ADAS_DRIVER_TEST_CITY_NET;
+    std::string s = R"(<?xml version="1.0" encoding="UTF-8"?>
+<ssd:SystemStructureDescription version="1.0" name="city_route"
+  xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription"
+  xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon"
+  xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues"
+  xmlns:adas="http://adas-cosim.org/SSP/1">
+  <ssd:System name="city_route">
+    <ssd:Elements>
+      <ssd:Component name="vehicle" source=")" + fmu("vehicle") + R"(">
+        <ssd:ParameterBindings><ssd:ParameterBinding><ssd:ParameterValues><ssv:ParameterSet version="1.0" name="v"><ssv:Parameters>
+          <ssv:Parameter name="vehicle"><ssv:String value="car"/></ssv:Parameter>
+          <ssv:Parameter name="net"><ssv:String value=")" + net + R"("/></ssv:Parameter>
+          <ssv:Parameter name="start_edge"><ssv:String value="n3_5-n4_5"/></ssv:Parameter>
+          <ssv:Parameter name="start_pos"><ssv:Real value="10"/></ssv:Parameter>
+        </ssv:Parameters></ssv:ParameterSet></ssd:ParameterValues></ssd:ParameterBinding></ssd:ParameterBindings>
+      </ssd:Component>
+      <ssd:Component name="driver" source=")" + fmu("driver") + R"(">
+        <ssd:ParameterBindings><ssd:ParameterBinding><ssd:ParameterValues><ssv:ParameterSet version="1.0" name="d"><ssv:Parameters>
+          <ssv:Parameter name="net"><ssv:String value=")" + net + R"("/></ssv:Parameter>
+          <ssv:Parameter name="route"><ssv:String value=")" + route + R"("/></ssv:Parameter>
+          <ssv:Parameter name="front_axle_offset"><ssv:Real value="1.05"/></ssv:Parameter>
+        </ssv:Parameters></ssv:ParameterSet></ssd:ParameterValues></ssd:ParameterBinding></ssd:ParameterBindings>
+        <ssd:Annotations><ssc:Annotation type="org.adas-cosim.component"><adas:Component stepMultiple="5"/></ssc:Annotation></ssd:Annotations>
+      </ssd:Component>
+    </ssd:Elements>
+    <ssd:Connections>
+)";
+    for (const char* v : {"x", "y", "yaw", "speed", "engine_rpm", "gear", "clutch_released", "lane_d_left", "lane_d_right", "lane_width"})
+        s += std::string("      <ssd:Connection startElement=\"vehicle\" startConnector=\"") + v +
+             "\" endElement=\"driver\" endConnector=\"" + v + "\"/>\n";
+    for (const char* d : {"throttle", "brake", "steer_driver", "gear_cmd"})
+        s += std::string("      <ssd:Connection startElement=\"driver\" startConnector=\"") + d +
+             "\" endElement=\"vehicle\" endConnector=\"" + d + "\"/>\n";
+    s += R"(    </ssd:Connections>
+  </ssd:System>
+  <ssd:DefaultExperiment startTime="0" stopTime="160">
+    <ssd:Annotations><ssc:Annotation type="org.adas-cosim.master"><adas:Master baseStep="2ms"/></ssc:Annotation></ssd:Annotations>
+  </ssd:DefaultExperiment>
+</ssd:SystemStructureDescription>
+)";
+    const auto path = dir / "city_route.ssd";
+    spit(path, s);
+    return path;
+}
+
+const std::string route_columns = "--decimate 5 --record 'driver.*' --record 'vehicle.on_road' --record 'vehicle.speed' "
+                                  "--record 'vehicle.x' --record 'vehicle.y' --record 'vehicle.yaw'";
+
+} // namespace
+
+TEST(RouteDrive, TheOdeCarDrivesACityRouteWithThreeTurnsToItsEnd)
+{
+    // Driver only: the driver knows the end of the route from its path (no traffic, no route_left).
+    temp_dir dir;
+    const auto r = run(city_route_system(dir), dir, "rec", route_columns);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    auto c = adas::test::read_columns(dir / "rec" / "results.csv");
+    const auto& t = c["time"];
+    ASSERT_GT(t.size(), 15000u);
+    EXPECT_GE(c["driver.route_length"].back(), 1000.0);
+    EXPECT_EQ(c["driver.turns_done"].back(), 3.0);
+    ASSERT_EQ(c["driver.route_done"].back(), 1.0) << "not at the end after 160 s: progress " << c["driver.route_progress"].back()
+                                                  << " of " << c["driver.route_length"].back() << " m";
+    EXPECT_NEAR(c["driver.route_length"].back() - c["driver.route_progress"].back(), 5.0, 2.0); // route_end_margin
+    EXPECT_LT(std::abs(c["vehicle.speed"].back()), 0.05);
+    double max_off = 0, sum2 = 0;
+    std::size_t n = 0, done_at = t.size();
+    for (std::size_t k = 0; k < t.size(); ++k) {
+        ASSERT_EQ(c["vehicle.on_road"][k], 1.0) << "off the road at " << t[k] << " s";
+        if (done_at == t.size() && c["driver.route_done"][k] == 1.0) done_at = k;
+        if (k >= done_at) continue; // the drive; then it stands
+        max_off = std::max(max_off, std::abs(c["driver.path_offset"][k]));
+        sum2 += c["driver.path_offset"][k] * c["driver.path_offset"][k];
+        ++n;
+    }
+    const double rms = std::sqrt(sum2 / static_cast<double>(n));
+    std::printf("[ figures  ] city route with the ODE car: %.2f km in %.1f s, offset RMS %.3f m, max %.3f m\n",
+                c["driver.route_length"].back() / 1000, t[done_at], rms, max_off);
+    EXPECT_LE(rms, 0.25);
+    EXPECT_LE(max_off, 0.5);
+    // two lane changes, the LKA handed over and back
+    int changes = 0, lka_off = 0;
+    for (std::size_t k = 1; k < t.size(); ++k) {
+        changes += c["driver.lane_changing"][k] == 1.0 && c["driver.lane_changing"][k - 1] == 0.0;
+        lka_off += c["driver.lka_mode"][k] == 0.0 && c["driver.lka_mode"][k - 1] == 1.0;
+    }
+    EXPECT_EQ(changes, 2);
+    EXPECT_GE(lka_off, 3); // junction turns, lane changes
+    EXPECT_EQ(c["driver.lka_mode"].back(), 1.0);
+    // it drove the city's 50 km/h and slowed for the turns
+    EXPECT_GT(*std::max_element(c["vehicle.speed"].begin(), c["vehicle.speed"].end()), 13.0);
+}
+
+TEST(RouteDrive, ARouteDriveReplaysFromItsDriveLog)
+{
+    // The drive log format is unchanged by route mode: the recorded drive replays, and the vehicle moves exactly as
+    // in the recording (the route locals are 0 in replay like the other locals).
+    temp_dir dir;
+    auto r = run(city_route_system(dir), dir, "rec", "--stop 30 " + route_columns + " --record-drive " + (dir / "route.log").string());
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    r = run(city_route_system(dir), dir, "rep", "--stop 30 " + route_columns + " --replay " + (dir / "route.log").string());
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    auto a = columns(dir / "rec" / "results.csv"), b = columns(dir / "rep" / "results.csv");
+    for (const char* v : {"vehicle.x", "vehicle.y", "vehicle.yaw", "vehicle.speed", "driver.steer_driver", "driver.lka_mode"})
+        EXPECT_TRUE(a[v] == b[v]) << v;
+    EXPECT_NE(a["driver.route_progress"].back(), "0");
+    EXPECT_EQ(b["driver.route_progress"].back(), "0");
+}
+
+TEST(RouteDrive, AnUnknownEdgeOrABrokenRouteFailsTheInitialisation)
+{
+    temp_dir dir;
+    auto r = run(city_route_system(dir, "n3_5-n4_5 bogus"), dir, "a", "");
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("driver parameter route: "), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("the route's edge 'bogus' is not an edge of the network"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("fmi2EnterInitializationMode failed at t=0 s"), std::string::npos) << r.output;
+    r = run(city_route_system(dir, "n3_5-n4_5 n8_3-n8_2"), dir, "b", "");
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("from edge 'n3_5-n4_5' to 'n8_3-n8_2'"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("n4_5-n5_5"), std::string::npos) << r.output; // where it does lead
 }
 
 #endif
