@@ -283,12 +283,10 @@ double driver_model::longitudinal(const driver_inputs& in)
         if (v * v / (2.0 * std::max(d, 0.01)) <= 2.5 * p_.comfort_decel)
             a = std::min(a, idm_acceleration(p_, v, v_interact, d + p_.min_gap, 0.0));
     }
-    // Route mode knows the end of the route from its path (the traffic's route_left, when given, as well).
-    double route_left = in.route_left;
-    if (route_) {
-        const double own = std::max(route_->path.length() - route_->s_front, 0.0);
-        route_left = in.route_left >= 0 ? std::min(own, in.route_left) : own;
-    }
+    // Route mode knows the end of the route from its path. The traffic's route_left is SUMO's idea of the ego's
+    // route, which can differ (measured in the city with the same ego_route: 404 m left when the car stood 5 m
+    // before the path's end), and the end is latched once reached: so it is not used then.
+    const double route_left = route_ ? std::max(route_->path.length() - route_->s_front, 0.0) : in.route_left;
     diag_.stopping_for_route_end = route_completed_;
     if (route_completed_) {
         // the drive is over: it stays even if route_left drops out for a while (SUMO teleports an ego standing for

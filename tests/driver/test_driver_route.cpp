@@ -296,6 +296,19 @@ TEST(DriverRoute, StartsFromStandstillAndStopsBeforeTheEndOfTheRoute)
     EXPECT_LE(tr.rms_offset(), 0.25);
 }
 
+TEST(DriverRoute, TheTrafficsRouteLeftDoesNotEndTheRoute)
+{
+    // SUMO's route of the ego may differ from the driver's: its route_left (here a constant 60 m) is not the end
+    driver_model m(route_params("cross", "w_c c_e"));
+    bicycle car;
+    const auto net = adas::vehicle::road_network::load(net_file("cross"));
+    car.place(net, "w_c", 0, 10.0, m.params());
+    car.route_left = 60.0;
+    const trace tr = drive(m, car, 120.0);
+    ASSERT_TRUE(tr.done.back());
+    EXPECT_NEAR(m.path()->length() - tr.progress.back(), m.params().route_end_margin, 1.5);
+}
+
 TEST(DriverRoute, GivesWayAtYieldDistLikeAtARedLight)
 {
     // yield_dist: a stop line 80 m ahead while a vehicle approaches on the priority road; it stops before it and
