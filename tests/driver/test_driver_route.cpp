@@ -190,8 +190,9 @@ TEST(DriverRoute, DrivesABlockRoundWithFourTurnsAndASlowerSide)
     for (std::size_t k = 0; k < tr.t.size(); ++k) {
         const auto& pc = path.piece_at(tr.progress[k]);
         if (pc.what == path_piece::kind::lane && net.edges()[net.lanes()[pc.lane].edge].id == "ne_nw" &&
-            tr.progress[k] > pc.begin_m + 3.0)
+            tr.progress[k] > pc.begin_m + 3.0) {
             ASSERT_LE(tr.speed[k], 8.33 * 1.03) << tr.t[k];
+        }
     }
     // and it drove 50 km/h where it could
     EXPECT_GT(*std::max_element(tr.speed.begin(), tr.speed.end()), 13.0);
