@@ -56,6 +56,7 @@ import re
 import sys
 
 RED = 3
+JUMP = 2.0  # [m] tls_dist growing by more than this is the next light, not the same one
 
 
 def read_columns(path, wanted):
@@ -137,7 +138,9 @@ def red_light_metrics(tls_dist, tls_state, time, window):
     violations, yellow, crossed = [], 0, 0
     prev_d, prev_s = None, None
     for d, s, t in zip(tls_dist, tls_state, time):
-        if prev_d is not None and d != prev_d and 0 <= prev_d <= window and (d < 0 or d > prev_d):
+        # the next light: none, or farther by more than a jitter of the distance (standing at the line it wobbles
+        # by millimetres)
+        if prev_d is not None and 0 <= prev_d <= window and (d < 0 or d > prev_d + JUMP):
             crossed += 1
             if prev_s == RED:
                 violations.append(t)

@@ -140,6 +140,7 @@ double driver_model::route_target(double v, double& approach)
     const route_path& path = r.path;
     auto limit_at = [&](double s) {
         double lim = p_.speed_factor * path.piece_at(s).speed_mps;
+        if (p_.max_speed > 0) lim = std::min(lim, p_.max_speed);
         const double k = std::abs(path.curvature_at(s));
         if (k > 1e-9) lim = std::min(lim, std::sqrt(p_.max_lateral_accel / k));
         return lim;

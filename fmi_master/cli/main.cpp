@@ -120,7 +120,7 @@ int run_command(run_args& a)
         opt.parameters.insert(opt.parameters.begin(), live.begin(), live.end());
     }
     opt.parameters.insert(opt.parameters.end(), a.params.begin(), a.params.end());
-    opt.record = a.record;
+    opt.record = a.record.empty() ? system.record : a.record; // the .ssd's annotation unless the command line says
     opt.fmu_logging = a.fmu_log;
 
     const fs::path out = a.out.empty() ? fs::path("results") / (system.name.empty() ? "run" : system.name) : fs::path(a.out);
@@ -227,7 +227,8 @@ int main(int argc, char** argv)
     run->add_option("--step-multiple", ra.step_multiples,
                     "component=N: the component steps every N base steps (overrides the .ssd's stepMultiple; "
                     "repeatable), e.g. traffic=50 with --param traffic.step_length=0.1");
-    run->add_option("--record", ra.record, "Record variables matching a glob on component.variable (repeatable; default: all outputs)");
+    run->add_option("--record", ra.record, "Record variables matching a glob on component.variable (repeatable; default: "
+                    "all outputs, or the .ssd's record annotation); +GLOB adds to the outputs, e.g. '+driver.path_*'");
     run->add_option("--threads", ra.threads, "Worker threads for Jacobi (0 = one per core)");
     run->add_option("--algorithm", ra.algorithm, "Master algorithm")->check(CLI::IsMember({"jacobi", "gauss-seidel"}));
     run->add_flag("--realtime", ra.realtime, "Pace the run to wall-clock time and count overruns");

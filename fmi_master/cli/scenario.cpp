@@ -637,7 +637,15 @@ scenario_files make_scenario(const scenario_args& a)
     connect(system, "vehicle", "x", "driver", "x");
     connect(system, "vehicle", "y", "driver", "y");
     connect(system, "traffic", "yield_dist", "driver", "yield_dist");
-    doc.child("ssd:SystemStructureDescription").child("ssd:DefaultExperiment").attribute("stopTime") = number(stop).c_str();
+    auto experiment = doc.child("ssd:SystemStructureDescription").child("ssd:DefaultExperiment");
+    experiment.attribute("stopTime") = number(stop).c_str();
+    // the route driver's figures for scripts/drive_metrics.py, recorded besides the outputs
+    for (auto ann : experiment.child("ssd:Annotations").children("ssc:Annotation"))
+        if (auto m = ann.child("adas:Master")) {
+            if (!m.attribute("record")) m.append_attribute("record");
+            m.attribute("record") = "+driver.path_offset +driver.route_length +driver.route_progress +driver.route_done "
+                                    "+driver.lane_changing +driver.turns_done +driver.curve_speed +driver.target_speed";
+        }
     // the template's comment describes the template: say what this file is instead
     for (auto n = doc.first_child(); n; n = n.next_sibling())
         if (n.type() == pugi::node_comment) {

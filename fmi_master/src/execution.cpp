@@ -322,15 +322,16 @@ void execution::build(const ssp::system_structure& system)
         for (const auto& v : md.variables) {
             if (v.causality_ == fmi::causality::independent) continue;
             const std::string full = sys_.slaves[si].name + "." + v.name;
-            bool take = false;
-            if (patterns.empty()) take = v.causality_ == fmi::causality::output;
-            else
-                for (const auto& p : patterns) take = take || glob_match(p, full);
+            // Patterns with a leading + add to the default (every output); without one they replace it.
+            bool take = std::all_of(patterns.begin(), patterns.end(), [](const std::string& p) { return p.starts_with('+'); })
+                        && v.causality_ == fmi::causality::output;
+            for (const auto& p : patterns) take = take || glob_match(p.starts_with('+') ? p.substr(1) : p, full);
             if (take) probes_.push_back(make_probe(si, v));
         }
     }
     for (const auto& p : patterns) {
-        bool any = std::any_of(probes_.begin(), probes_.end(), [&](const probe& pr) { return glob_match(p, pr.name); });
+        const std::string glob = p.starts_with('+') ? p.substr(1) : p;
+        bool any = std::any_of(probes_.begin(), probes_.end(), [&](const probe& pr) { return glob_match(glob, pr.name); });
         if (!any) throw error("--record '" + p + "' matches no variable (names are component.variable, e.g. " +
                               sys_.slaves.front().name + ".*)");
     }

@@ -406,6 +406,8 @@ void read_default_experiment(const xml_file& f, const pugi::xml_node& e, system_
         if (step.count() <= 0)
             f.fail(m, "baseStep=\"" + text + "\" is not positive", "write seconds such as 0.002 or a unit such as 2ms");
         s.base_step = step;
+        std::istringstream record(m.attribute("record").value());
+        for (std::string pattern; record >> pattern;) s.record.push_back(pattern);
     }
 }
 

@@ -13,7 +13,7 @@ mkdir -p "$OUT"
 export SUMO_HOME="${SUMO_HOME:-/usr/share/sumo}"
 PY=/usr/bin/python3
 
-OSM_OPTIONS=(--offset.disable-normalization true --geometry.remove --ramps.guess --junctions.join
+OSM_OPTIONS=(--geometry.remove --ramps.guess --junctions.join
              --tls.guess-signals --tls.discard-simple --tls.join --roundabouts.guess --remove-edges.isolated
              --keep-edges.by-vclass passenger --no-turnarounds true)
 XODR_OPTIONS=(--offset.disable-normalization true --no-turnarounds true --junctions.corner-detail 5

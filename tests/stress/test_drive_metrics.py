@@ -42,13 +42,13 @@ def row(k):
         d_left, d_right = 0.5, 2.5
     if 150 <= k <= 154:
         d_left = d_right = -1.0
-    # lights: the first light approached, waited at (1 m, red) and passed at green at 3.0 s; the next one (200 m)
+    # lights: the first light approached, waited at (1 m, red, wobbling) and passed at green at 3.0 s; the next one (200 m)
     # crossed at red at 6.0 s; a light 60 m ahead that is no longer ahead at 10 s (no crossing: too far);
     # a light crossed at yellow at 12.0 s
     if k < 20:
         dist, state = 30 - 1.45 * k, 3
     elif k < 30:
-        dist, state = 1.0, 3 if k < 28 else 1
+        dist, state = 1.0 + 0.002 * (k % 2), 3 if k < 28 else 1  # standing, the distance wobbles by millimetres
     elif k < 60:
         dist, state = (200.0 - (k - 30) * 6.6, 1) if k < 55 else (2.0, 3)
     elif k < 80:

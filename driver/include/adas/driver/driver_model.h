@@ -75,6 +75,7 @@ struct driver_params {
     double lane_change_margin = 15.0;     ///< [m] and is finished this far before the stop line
     double lka_off_before_turn = 20.0;    ///< [m] LKA off this far before a turning connection (and in junctions, lane changes)
     double lka_on_after = 10.0;           ///< [m] LKA back on after this much of a normal lane
+    double max_speed = 0.0;               ///< [m/s] the highest speed wanted on the route; 0 none (the limits)
     bool route_mode() const { return !net.empty() && !route.empty(); }
 };
 

@@ -66,6 +66,9 @@ struct system_structure {
     std::vector<connection> connections;
     std::optional<double> start_time, stop_time; ///< DefaultExperiment
     std::optional<sim_duration> base_step;       ///< our annotation
+    /// Our annotation's `record`: the --record patterns to use when the command line gives none (space-separated
+    /// globs; a leading + adds to the default outputs, e.g. "+driver.path_offset").
+    std::vector<std::string> record;
     /// The component named `name`, or nullptr.
     const component* find(const std::string& name) const;
 };
