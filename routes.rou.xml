@@ -1,26 +1,26 @@
 <?xml version="1.0" encoding="UTF-8"?>
 
-<!-- generated on 2026-12-22 07:41:27.040885 by randomTrips.py UNKNOWN
+<!-- generated on 2026-12-22 08:06:33.299227 by randomTrips.py UNKNOWN
 <configuration>
     <begin value="0"/>
     <end value="230"/>
     <fringe-factor value="10"/>
-    <net-file value="/tmp/adas-test-Lc89sC/town/small_town.net.xml"/>
+    <net-file value="/tmp/own2/small_town_none/scenario/small_town.net.xml"/>
     <period value="6.0"/>
     <trip-attributes value="departLane=&quot;best&quot; departSpeed=&quot;max&quot;"/>
-    <output-trip-file value="/tmp/adas-test-Lc89sC/town/small_town.trips.xml"/>
+    <output-trip-file value="/tmp/own2/small_town_none/scenario/small_town.trips.xml"/>
     <prefix value="bg"/>
     <validate value="True"/>
     <vehicle-class value="passenger"/>
 </configuration>
 -->
 
-<!-- generated on 2026-12-22 07:41:27 by Eclipse SUMO duarouter Version 1.15.0
+<!-- generated on 2026-12-22 08:06:33 by Eclipse SUMO duarouter Version 1.15.0
 <configuration xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="http://sumo.dlr.de/xsd/duarouterConfiguration.xsd">
 
     <input>
-        <net-file value="/tmp/adas-test-Lc89sC/town/small_town.net.xml"/>
-        <route-files value="/tmp/adas-test-Lc89sC/town/small_town.trips.xml"/>
+        <net-file value="/tmp/own2/small_town_none/scenario/small_town.net.xml"/>
+        <route-files value="/tmp/own2/small_town_none/scenario/small_town.trips.xml"/>
     </input>
 
     <output>

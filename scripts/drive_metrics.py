@@ -41,8 +41,8 @@ A metric the run did not measure (its columns are not in results.csv) fails its 
 check fails, each failure printed to stderr as "results.csv: check failed: NAME = VALUE, wanted OP THRESHOLD";
 the checks and their results are in metrics.json ("checks") and metrics.md. Names:
   yes/no   route_completed, not_growing (the path offset's oscillation), stopped_at_route_end
-  numbers  completion (0..1), turns_done, rms_offset, max_offset [m], rms_offset_below_60, max_offset_below_60,
-           rms_offset_60_100, max_offset_60_100, rms_offset_above_100, max_offset_above_100 [m, by km/h],
+  numbers  completion (0..1), route_length [m], turns_done, rms_offset, max_offset [m], rms_offset_below_60,
+           max_offset_below_60, rms_offset_60_100, max_offset_60_100, rms_offset_above_100, max_offset_above_100 [m, by km/h],
            off_road_s, on_road_fraction, red_light_violations, ego_collisions, lane_departures, min_gap [m],
            distance [m], teleports
 """
@@ -429,6 +429,7 @@ CHECKS = {
     "not_growing": (("path", "oscillation", "growing"), "not"),
     "stopped_at_route_end": (("ego", "stopped_at_route_end"), "bool"),
     "completion": (("route", "completion"), "number"),
+    "route_length": (("route", "length_m"), "number"),
     "turns_done": (("route", "turns_done"), "number"),
     "rms_offset": (("path", "offset_rms_m"), "number"),
     "max_offset": (("path", "offset_max_m"), "number"),

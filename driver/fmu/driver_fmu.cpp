@@ -38,7 +38,7 @@ enum real_vr {
     FRONT_AXLE_OFFSET, MAX_LATERAL_ACCEL, LOOK_AHEAD_BASE, LOOK_AHEAD_TIME, LOOK_AHEAD_MIN, LOOK_AHEAD_MAX,
     LANE_CHANGE_TIME, LANE_CHANGE_MIN_LENGTH, LANE_CHANGE_MARGIN, LKA_OFF_BEFORE_TURN, LKA_ON_AFTER,
     PATH_OFFSET, ROUTE_LENGTH, ROUTE_PROGRESS, CURVE_SPEED,
-    MAX_SPEED, // a route mode parameter, appended
+    MAX_SPEED, LKA_OVERRIDE_OFFSET, LKA_OVERRIDE_LENGTH, // route mode parameters, appended
     N_REALS
 };
 enum integer_vr {
@@ -60,7 +60,7 @@ enum class causality { parameter, input, output, local };
 /// Which causality each value reference has: what may be set when.
 causality real_causality(unsigned vr)
 {
-    if (vr == MAX_SPEED) return causality::parameter;
+    if (vr >= MAX_SPEED) return causality::parameter;
     if (vr >= PATH_OFFSET) return causality::local;
     if (vr >= FRONT_AXLE_OFFSET) return causality::parameter;
     if (vr >= X) return causality::input;
@@ -117,6 +117,7 @@ constexpr real_parameter real_parameters[] = {
     {LANE_CHANGE_TIME, &driver_params::lane_change_time}, {LANE_CHANGE_MIN_LENGTH, &driver_params::lane_change_min_length},
     {LANE_CHANGE_MARGIN, &driver_params::lane_change_margin}, {LKA_OFF_BEFORE_TURN, &driver_params::lka_off_before_turn},
     {LKA_ON_AFTER, &driver_params::lka_on_after}, {MAX_SPEED, &driver_params::max_speed},
+    {LKA_OVERRIDE_OFFSET, &driver_params::lka_override_offset}, {LKA_OVERRIDE_LENGTH, &driver_params::lka_override_length},
 };
 
 // The co-simulation state machine (FMI 2.0 §4.2.4), as bits so a function lists where it may be called.

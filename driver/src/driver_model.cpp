@@ -202,12 +202,17 @@ double driver_model::route_lateral(sim_time t, sim_duration h, const driver_inpu
     return steer_;
 }
 
-int driver_model::route_lka_mode() const
+int driver_model::route_lka_mode()
 {
     const auto& off = route_->lka_off;
     const double s = route_->s_front;
     const auto it = std::upper_bound(off.begin(), off.end(), s, [](double v, const auto& iv) { return v < iv.first; });
     if (it != off.begin() && s <= std::prev(it)->second) return 0;
+    // The driver takes over when the LKA keeps lines that leave the route (an acceleration lane merging, a ramp's
+    // lines): further than lka_override_offset from the path, the LKA is off for the next lka_override_length metres.
+    if (lka_mode_ != 0 && std::abs(diag_.path_offset) > p_.lka_override_offset)
+        route_->override_until = s + p_.lka_override_length;
+    if (s <= route_->override_until) return 0;
     return lka_mode_;
 }
 
@@ -442,7 +447,11 @@ drive_sample driver_model::step(sim_time t, sim_duration h, const driver_inputs&
     // drag and slopes are made up for); coasting in a small band around zero.
     if (!started_) v_ref_ = std::max(v, 0.0); // the reference starts at the speed the driver finds
     started_ = true;
-    v_ref_ = clamp(v_ref_ + a * hs, std::max(v, 0.0) - 2.0, std::max(v, 0.0) + 2.0);
+    // The reference may run ahead of the car by `band`: what the P term can add is speed_kp·band. In lane mode 2 m/s
+    // (0.6 m/s², as it always was); on a route 8 m/s, so that the drag of a motorway speed in a high gear is made up
+    // for (with 2 m/s the car settled 3–8 m/s below 120 km/h).
+    const double band = route_ ? 8.0 : 2.0;
+    v_ref_ = clamp(v_ref_ + a * hs, std::max(v, 0.0) - band, std::max(v, 0.0) + band);
     v_ref_ = std::max(v_ref_, 0.0);
     const double a_total = a + p_.speed_kp * (v_ref_ - v);
     drive_sample s;

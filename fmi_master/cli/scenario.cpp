@@ -272,6 +272,23 @@ struct route_choice {
     int turns = 0;
 };
 
+/// A turn tighter than a car can drive: the junction's internal lanes turn by more than their length allows at a
+/// radius of min_turn_radius (the car preset's front axle needs 2.65 m / sin 0.6 rad = 4.7 m at full lock).
+/// Random and OSM junctions have such corners (a 9.5 m right turn through 110°); --ego-route auto avoids them, a
+/// route given by the user is driven as well as it goes.
+bool too_tight(const road_network& net, const adas::vehicle::net_connection& c)
+{
+    constexpr double min_turn_radius = 6.0;
+    if (c.via.empty()) return false;
+    const auto& first = net.lanes()[c.via.front()].shape;
+    const auto& last = net.lanes()[c.via.back()].shape;
+    const auto a = first[1] - first[0], b = last[last.size() - 1] - last[last.size() - 2];
+    const double turn = std::abs(std::atan2(a.x() * b.y() - a.y() * b.x(), a.dot(b)));
+    double length = 0;
+    for (std::size_t v : c.via) length += net.lanes()[v].length_m;
+    return turn > 0.3 && length / turn < min_turn_radius;
+}
+
 /// Routes by travel time from `start` to every edge (Dijkstra over the connections a passenger car may use), with
 /// their length and junction turns: the candidates of --ego-route auto.
 std::vector<route_choice> routes_from(const road_network& net, std::size_t start)
@@ -304,6 +321,7 @@ std::vector<route_choice> routes_from(const road_network& net, std::size_t start
                 if (!lanes[c.to_lane].drivable || c.dir == 't') continue;
                 double via = 0;
                 for (std::size_t v : c.via) via += lanes[v].length_m;
+                if (too_tight(net, c)) continue;
                 next.emplace(lanes[c.to_lane].edge, std::pair{c.dir, via});
             }
         }
@@ -366,7 +384,11 @@ route_choice choose_route(const road_network& net, const scenario_args& a, const
         const auto legs = adas::vehicle::check_route(net, r.edges);
         r.length = adas::vehicle::route_length(net, legs);
         r.turns = adas::vehicle::route_turns(legs);
-        if (r.length >= a.min_route_length && r.turns >= a.min_turns) return r;
+        const bool drivable = std::none_of(legs.begin(), legs.end() - 1, [&](const adas::vehicle::route_leg& leg) {
+            const auto cons = net.connections_between(net.edges()[leg.edge], net.edges()[(&leg + 1)->edge]);
+            return std::all_of(cons.begin(), cons.end(), [&](const auto* c) { return too_tight(net, *c); });
+        });
+        if (drivable && r.length >= a.min_route_length && r.turns >= a.min_turns) return r;
         if (++routed >= 20) break; // SUMO's router keeps choosing other ways: give up with the message below
     }
     throw adas::error(net.file().string() + ": no route of at least " + number(a.min_route_length) + " m with " +
@@ -579,7 +601,20 @@ scenario_files make_scenario(const scenario_args& a)
     files.route = route.edges;
     files.route_length_m = route.length;
     files.turns = route.turns;
-    const double stop = a.stop.value_or(std::max(60.0, std::ceil(route.length / 8.0 / 10.0) * 10.0 + 30.0));
+    // Long enough to finish the route: its lanes at 80 % of their limits (or of --ego-speed), 15 s for each turn or
+    // light to wait at, 30 s to spare, in whole tens of seconds.
+    double drive_s = 0;
+    for (const auto& leg : legs) {
+        const auto& edge = net.edges()[leg.edge];
+        for (std::size_t li : edge.lanes)
+            if (net.lanes()[li].drivable) {
+                double v = std::max(net.lanes()[li].speed_mps, 2.0);
+                if (a.ego_speed_kmh > 0) v = std::min(v, a.ego_speed_kmh / 3.6);
+                drive_s += net.lanes()[li].length_m / (0.8 * v) + (leg.dir != 0 ? 15.0 : 0.0);
+                break;
+            }
+    }
+    const double stop = a.stop.value_or(std::max(60.0, std::ceil((drive_s + 30.0) / 10.0) * 10.0));
 
     if (a.sumocfg.empty()) {
         const bool want = a.random_traffic != 0 && !has_demand;
@@ -626,6 +661,8 @@ scenario_files make_scenario(const scenario_args& a)
     set_parameter(driver, "net", "String", relative_to(files.net, out));
     set_parameter(driver, "route", "String", join(route.edges, " "));
     if (a.ego_speed_kmh > 0) set_parameter(driver, "max_speed", "Real", number(a.ego_speed_kmh / 3.6));
+    // the car preset's steering limit (vehicle_dyn/vehicles/car.json): tight junction turns of foreign maps need it
+    set_parameter(driver, "max_steer", "Real", "0.6");
     if (auto vp = component(system, "vp")) {
         const fs::path platform = a.platform.empty() ? fs::path(ADAS_SC_DIR) / a.sc / "platform.json" : fs::path(a.platform);
         if (!fs::is_regular_file(platform, ec)) throw adas::error("--platform " + platform.string() + ": no such file");

@@ -359,6 +359,42 @@ TEST(DriverRoute, LkaIsHandedOverInLaneChangesJunctionsAndBeforeTurns)
     EXPECT_EQ(tr.lka.back(), 2);
 }
 
+TEST(DriverRoute, TakesOverFromAnLkaThatLeavesThePath)
+{
+    // An LKA that keeps lines which do not follow the route (here: it steers a constant 0.01 rad left whenever the
+    // driver leaves it on): once the car is lka_override_offset (0.4 m) off the path the driver switches it off,
+    // brings the car back, and hands back lka_override_length (50 m) after the car was last that far off.
+    driver_params p = route_params("motorway", "m0_m1 m1_m2 m2_m3");
+    driver_model m(p);
+    bicycle car;
+    const auto net = adas::vehicle::road_network::load(net_file("motorway"));
+    car.place(net, "m0_m1", 0, 10.0, p);
+    car.v = 20.0;
+    const double h = 0.01;
+    adas::sim_time t{};
+    double max_offset = 0, first_off = -1, back_on = -1;
+    int handovers = 0, last_lka = p.lka_mode;
+    for (int k = 0; k < 3000; ++k) { // 30 s
+        drive_sample s = m.step(t, adas::from_seconds(h), car.inputs());
+        const auto& d = m.diagnostics();
+        max_offset = std::max(max_offset, std::abs(d.path_offset));
+        if (s.lka_mode != 0) s.steer_driver = 0.01; // the LKA steers
+        if (s.lka_mode == 0 && last_lka != 0) {
+            ++handovers;
+            if (first_off < 0) first_off = d.route_progress;
+        }
+        if (s.lka_mode != 0 && last_lka == 0 && first_off >= 0 && back_on < 0) back_on = d.route_progress;
+        last_lka = s.lka_mode;
+        car.advance(s, p, h);
+        t += adas::from_seconds(h);
+    }
+    ASSERT_GE(first_off, 0) << "the driver never took over";
+    EXPECT_GE(handovers, 2); // the LKA pulls again after each hand-back
+    EXPECT_LT(max_offset, 1.0); // 0.4 m, then the reaction delay and the steering rate
+    EXPECT_GE(back_on - first_off, p.lka_override_length);
+    EXPECT_LE(back_on - first_off, p.lka_override_length + 30.0); // the way back within 0.4 m at 20 m/s
+}
+
 TEST(DriverRoute, ErrorsNameTheFileTheEdgesAndWhatToDo)
 {
     auto error_of = [](driver_params p) {

@@ -72,9 +72,9 @@ def main():
         checks = ["route_completed", "off_road_s<=0", "red_light_violations<=0", "ego_collisions<=0",
                   f"rms_offset<={rms}", "not_growing"]
         if args.case == "motorway":
-            checks += ["max_offset_above_100<=0.5", "distance>=2000"]
+            checks += ["max_offset_above_100<=0.5", "route_length>=2000"]
         else:
-            checks += ["distance>=1000", "turns_done>=3"]
+            checks += ["route_length>=1000", "turns_done>=3"]
         m = subprocess.run([sys.executable, HERE.parent.parent / "scripts" / "drive_metrics.py", out,
                             *[a for c in checks for a in ("--check", c)]], capture_output=True, text=True)
         print(m.stdout, m.stderr, sep="\n")

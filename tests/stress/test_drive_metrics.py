@@ -359,11 +359,11 @@ class DriveMetrics(unittest.TestCase):
 
     def test_checks_that_pass(self):
         d = self.checked_run()
-        r = self.run_checks(d, self.E2E_CHECKS + ["completion>=0.99"])
+        r = self.run_checks(d, self.E2E_CHECKS + ["completion>=0.99", "route_length>=1000"])
         self.assertEqual(r.returncode, 0, r.stderr)
         self.assertEqual(r.stderr, "")
         checks = json.loads((d / "metrics.json").read_text())["checks"]
-        self.assertEqual([c["check"] for c in checks], self.E2E_CHECKS + ["completion>=0.99"])
+        self.assertEqual([c["check"] for c in checks], self.E2E_CHECKS + ["completion>=0.99", "route_length>=1000"])
         self.assertTrue(all(c["passed"] for c in checks))
         rms = next(c for c in checks if c["metric"] == "rms_offset")
         self.assertAlmostEqual(rms["value"], 0.3 / math.sqrt(2), places=3)   # a sine's RMS

@@ -76,6 +76,8 @@ struct driver_params {
     double lka_off_before_turn = 20.0;    ///< [m] LKA off this far before a turning connection (and in junctions, lane changes)
     double lka_on_after = 10.0;           ///< [m] LKA back on after this much of a normal lane
     double max_speed = 0.0;               ///< [m/s] the highest speed wanted on the route; 0 none (the limits)
+    double lka_override_offset = 0.4;     ///< [m] the driver switches the LKA off when it is this far off the path ...
+    double lka_override_length = 50.0;    ///< [m] ... for this distance (lines that do not follow the route)
     bool route_mode() const { return !net.empty() && !route.empty(); }
 };
 
@@ -169,13 +171,14 @@ private:
         std::vector<std::pair<double, double>> lka_off; ///< station intervals with the LKA off, sorted, disjoint
         bool located = false;
         double s_front = 0.0, s_rear = 0.0; ///< stations of the measuring point and the rear axle
+        double override_until = -1.0;        ///< station up to which the driver keeps the LKA off (taken over)
         std::deque<pursuit_percept> delay_line;
     };
     void plan_route(int start_lane, double start_pos);
     void locate(const driver_inputs& in);
     double route_target(double v, double& approach);
     double route_lateral(sim_time t, sim_duration h, const driver_inputs& in);
-    int route_lka_mode() const;
+    int route_lka_mode();
 
     driver_params p_;
     std::vector<manoeuvre> manoeuvres_;
