@@ -129,6 +129,7 @@ TEST(Scenario, BadInputGetsAnErrorNamingTheFileAndWhatToDo)
     fails("--net " + cross_net.string() + " --ego-route w_c,c_e --ego-start w_c:1:5000", "outside the lane");
     fails("--net " + cross_net.string() + " --ego-route w_c,c_e --ego-start s_c", "not on the ego's route");
     fails("--net " + cross_net.string() + " --ego-route w_c,c_e --ego-start w_c:7", "has no lane 7");
+    fails("--net " + cross_net.string() + " --ego-route w_c,c_e --ego-start n_c:0", "is closed to a passenger car");
     fails("--net " + cross_net.string() + " --min-route-length 5000", "no route of at least 5000 m");
     std::ofstream(d / "bad.sumocfg") << "<configuration><input><net-file value=\"nowhere.net.xml\"/></input></configuration>";
     fails("--sumocfg " + (d / "bad.sumocfg").string(), "net-file 'nowhere.net.xml' not found");

@@ -14,7 +14,7 @@ set_tests_properties(nets_import PROPERTIES LABELS nets TIMEOUT 120 ENVIRONMENT 
 if(TARGET adas-cosim AND TARGET traffic_fmu AND TARGET vehicle_fmu AND TARGET driver_fmu AND TARGET vp_fmu)
   set(own ${ADAS_NETS_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_own_network.py --cosim $<TARGET_FILE:adas-cosim>
           --fmu-dir ${ADAS_FMU_DIR} --firmware-dir ${ADAS_FIRMWARE_DIR})
-  foreach(case grid spider random_1 random_2 small_town small_roads motorway)
+  foreach(case grid spider random_1 random_2 small_town small_roads motorway foreign_sumocfg)
     add_test(NAME own_network_${case}_driver COMMAND ${own} --case ${case} --sc none)
     set_tests_properties(own_network_${case}_driver PROPERTIES LABELS "nets;e2e" TIMEOUT 300
                          ENVIRONMENT SUMO_HOME=/usr/share/sumo)

@@ -10,7 +10,9 @@ oscillation.
       --case grid --sc none [--work DIR]
 
 Cases: grid, spider, random_1, random_2 (netgenerate, made here), small_town, small_roads (the OSM and OpenDRIVE
-files of tests/nets/), motorway (tests/nets/motorway.osm: the Landstraße, the on-ramp and 2.5 km of motorway).
+files of tests/nets/), motorway (tests/nets/motorway.osm: the Landstraße, the on-ramp and 2.5 km of motorway),
+foreign_sumocfg (a SUMO configuration as another project would have it: a netgenerate spider with its own demand
+from randomTrips.py, no ego vehicle type, run with --sumocfg).
 """
 import argparse
 import os
@@ -42,7 +44,7 @@ FILES = {
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     scenario_build.add_build_options(ap)
-    ap.add_argument("--case", required=True, choices=sorted(list(NETGENERATE) + list(FILES)))
+    ap.add_argument("--case", required=True, choices=sorted(list(NETGENERATE) + list(FILES) + ["foreign_sumocfg"]))
     ap.add_argument("--sc", default="none", choices=["none", "adas", "scd"])
     ap.add_argument("--work", help="keep everything in this folder (default: a temporary one)")
     args = ap.parse_args()
@@ -50,7 +52,18 @@ def main():
     with tempfile.TemporaryDirectory(prefix="adas-own-net-") as tmp:
         work = pathlib.Path(args.work or tmp)
         work.mkdir(parents=True, exist_ok=True)
-        if args.case in NETGENERATE:
+        if args.case == "foreign_sumocfg":
+            net = work / "town.net.xml"
+            subprocess.run(["netgenerate", *NETGENERATE["spider"], *GEN, "-o", str(net)], check=True, env=env,
+                           capture_output=True)
+            subprocess.run(["/usr/bin/python3", "/usr/share/sumo/tools/randomTrips.py", "-n", str(net), "-o",
+                            str(work / "town.trips.xml"), "--period", "4", "--end", "600", "--seed", "3", "--validate"],
+                           check=True, env=env, capture_output=True, cwd=work)
+            (work / "town.sumocfg").write_text(
+                '<configuration>\n  <input>\n    <net-file value="town.net.xml"/>\n'
+                '    <route-files value="town.trips.xml"/>\n  </input>\n</configuration>\n')
+            source = ["--sumocfg", work / "town.sumocfg"]
+        elif args.case in NETGENERATE:
             net = work / f"{args.case}.net.xml"
             subprocess.run(["netgenerate", *NETGENERATE[args.case], *GEN, "-o", str(net)], check=True, env=env,
                            capture_output=True)

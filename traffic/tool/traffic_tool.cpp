@@ -81,6 +81,7 @@ public:
         // -1: the built-in networks' demand is the stress demand (a tenth is normal traffic); anyone else's is kept
         const bool built_in = p_.sumocfg.find('/') == std::string::npos && !p_.sumocfg.ends_with(".sumocfg");
         scale_ = p_.scale < 0 && p_.scale > -1.5 ? (built_in ? 0.1 : 1.0) : p_.scale;
+        built_in_ = built_in;
         if (p_.scale < 0 && !(p_.scale > -1.5))
             throw adas::error("scale " + std::to_string(p_.scale) + " is negative (give the fraction of the demand, "
                               "e.g. 1 as it is, 0.1 a tenth; or -1 for the default)");
@@ -101,10 +102,14 @@ public:
         what << "SUMO started: " << sim_->config().file.string() << ", " << to_string(sim_->options().backend)
              << ", seed " << p_.seed << ", scale " << scale_ << ", step " << p_.step_length << " s";
         log_info(what.str());
-        for (const auto& note : sim_->notes()) log_info(note);
-        if (scale_ != 1.0)
-            log_info("the demand of " + sim_->config().file.string() + " is scaled by " + number(scale_) +
-                     " (traffic.scale; 1 keeps it as it is)");
+        // What changes a configuration from elsewhere is said as a warning, so that it shows without --fmu-log.
+        for (const auto& note : sim_->notes()) log_warning(note);
+        if (scale_ != 1.0) {
+            const std::string scaled = "the demand of " + sim_->config().file.string() + " is scaled by " +
+                                       number(scale_) + " (traffic.scale; 1 keeps it as it is)";
+            if (built_in_) log_info(scaled);
+            else log_warning(scaled);
+        }
     }
 
     void step(sim_time, sim_duration h) override
@@ -125,7 +130,7 @@ public:
                               " at once (demand scale " + number(scale_) + ")";
         if (sim_->ego_reinsertions() > 0)
             summary += ", ego re-added " + std::to_string(sim_->ego_reinsertions()) + " times";
-        if (out_.teleports > 0 || out_.collisions > 0) log_warning(summary);
+        if (out_.teleports > 0 || out_.collisions > 0 || (!built_in_ && scale_ != 1.0)) log_warning(summary);
         else log_info(summary);
         sim_->close();
     }
@@ -162,7 +167,8 @@ private:
 
     std::filesystem::path resource_dir_;
     std::unique_ptr<traffic_simulation> sim_;
-    double scale_ = 1.0; ///< the scale in use (the parameter's -1 resolved)
+    double scale_ = 1.0;     ///< the scale in use (the parameter's -1 resolved)
+    bool built_in_ = false;  ///< sumocfg names a built-in network (city, country)
 
     /// The parameters with their start values (traffic.json says the same).
     struct parameters {
