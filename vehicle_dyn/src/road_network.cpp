@@ -16,10 +16,16 @@ namespace adas::vehicle {
 
 namespace {
 
-/// SUMO writes shapes as "x,y[,z] x,y[,z] ..."; z is dropped.
-std::vector<vec2> parse_shape(const std::string& text, const std::string& where)
+/// A lane's centre line: the plan (x, y) and each point's z.
+struct shape_points {
+    std::vector<vec2> xy;
+    std::vector<double> z;
+};
+
+/// SUMO writes shapes as "x,y[,z] x,y[,z] ..." (z left out where it is 0, even within one shape).
+shape_points parse_shape(const std::string& text, const std::string& where)
 {
-    std::vector<vec2> pts;
+    shape_points pts;
     std::istringstream in(text);
     std::string item;
     while (in >> item) {
@@ -30,11 +36,19 @@ std::vector<vec2> parse_shape(const std::string& text, const std::string& where)
             const double x = std::stod(item.substr(0, c1), &used);
             const std::string rest = item.substr(c1 + 1);
             const double y = std::stod(rest, &used);
-            if (!std::isfinite(x) || !std::isfinite(y)) throw std::invalid_argument("not finite");
+            double z = 0;
+            if (used < rest.size()) {
+                if (rest[used] != ',') throw std::invalid_argument("not x,y,z");
+                z = std::stod(rest.substr(used + 1));
+            }
+            if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z)) throw std::invalid_argument("not finite");
             vec2 p(x, y);
-            if (pts.empty() || (p - pts.back()).norm() > 1e-6) pts.push_back(p); // drop repeated points
+            if (pts.xy.empty() || (p - pts.xy.back()).norm() > 1e-6) { // drop repeated points
+                pts.xy.push_back(p);
+                pts.z.push_back(z);
+            }
         } catch (const std::exception&) {
-            throw adas::error(where + ": shape point '" + item + "' is not x,y (fix the net or rebuild it with netconvert)");
+            throw adas::error(where + ": shape point '" + item + "' is not x,y[,z] (fix the net or rebuild it with netconvert)");
         }
     }
     return pts;
@@ -203,7 +217,9 @@ road_network road_network::load(const std::filesystem::path& file, const std::st
             lane.width_m = l.attribute("width").as_double(3.2);
             if (!(lane.width_m > 0)) throw adas::error(where + ": width " + l.attribute("width").value() + " is not positive (fix the net)");
             if (!l.attribute("shape")) throw adas::error(where + ": has no shape (rebuild the net with netconvert)");
-            lane.shape = parse_shape(l.attribute("shape").value(), where);
+            auto points = parse_shape(l.attribute("shape").value(), where);
+            lane.shape = std::move(points.xy);
+            lane.elevation = std::move(points.z);
             if (lane.shape.size() < 2) {
                 if (edge.internal) continue; // zero-length internal lanes exist at some junctions
                 throw adas::error(where + ": shape has fewer than two distinct points (fix the net)");
@@ -211,6 +227,7 @@ road_network road_network::load(const std::filesystem::path& file, const std::st
             lane.drivable = lane_allows(l, vclass);
             lane.speed_mps = l.attribute("speed").as_double(13.89);
             lane.length_m = polyline_length(lane.shape);
+            for (double z : lane.elevation) net.has_elevation_ |= z != 0;
             by_index.emplace_back(lane.index, net.lanes_.size());
             net.lanes_.push_back(std::move(lane));
         }
@@ -331,12 +348,14 @@ pose2 road_network::lane_pose(const net_lane& lane, double pos_m) const
         const vec2 d = lane.shape[i] - lane.shape[i - 1];
         const double len = d.norm();
         if (left <= len || i + 1 == lane.shape.size()) {
-            const vec2 p = lane.shape[i - 1] + d * (std::min(left, len) / len);
-            return {p.x(), p.y(), std::atan2(d.y(), d.x())};
+            const double t = std::min(left, len) / len;
+            const vec2 p = lane.shape[i - 1] + d * t;
+            const double z = lane.elevation[i - 1] + (lane.elevation[i] - lane.elevation[i - 1]) * t;
+            return {p.x(), p.y(), std::atan2(d.y(), d.x()), z};
         }
         left -= len;
     }
-    return {lane.shape.back().x(), lane.shape.back().y(), 0};
+    return {lane.shape.back().x(), lane.shape.back().y(), 0, lane.elevation.back()};
 }
 
 } // namespace adas::vehicle

@@ -1,7 +1,9 @@
 #pragma once
 /// The lanes of a SUMO network (.net.xml): every edge's lanes with centre-line shape and width, internal junction
 /// lanes included, in the net's own coordinates (with netconvert --offset.disable-normalization these are the
-/// source coordinates that SUMO, the ODE vehicle and the scenario share). Only x and y are used: the road is flat.
+/// source coordinates that SUMO, the ODE vehicle and the scenario share). x and y are the plan; z (the shapes' third
+/// coordinate, 0 where a point has none) is kept per point as the lane's elevation (grades and crests of OpenDRIVE
+/// imports, nodes with z). Lengths and positions along a lane are measured in the plan (x, y).
 #include <cstddef>
 #include <filesystem>
 #include <map>
@@ -25,8 +27,9 @@ struct net_lane {
     int index = 0;          ///< SUMO lane index: 0 is the rightmost lane of its edge
     double width_m = 3.2;   ///< SUMO's default when the net gives none
     std::vector<vec2> shape; ///< centre line in driving direction (at least two distinct points)
+    std::vector<double> elevation; ///< z of each point of `shape` [m] (0 where the net gives none)
     bool drivable = true;   ///< open to the vehicle's SUMO class (allow/disallow)
-    double length_m = 0;    ///< length of `shape`
+    double length_m = 0;    ///< length of `shape` in the plan (x, y; SUMO's own length attribute includes z)
     double speed_mps = 13.89; ///< the lane's speed limit (SUMO's attribute `speed`)
     std::vector<std::size_t> links; ///< indices into road_network::connections() of the connections leaving this lane
 };
@@ -55,6 +58,7 @@ struct net_edge {
 struct pose2 {
     double x_m = 0, y_m = 0;
     double yaw_rad = 0; ///< 0 = +x (east), counter-clockwise
+    double z_m = 0;     ///< height of the ground there (the lane's elevation; 0 on a flat net) [m]
 };
 
 /// The parsed network.
@@ -75,14 +79,16 @@ public:
     const net_lane& lane(const std::string& edge_id, int index) const;
     /// Every connection between normal edges (dead-end and internal-to-internal ones left out).
     const std::vector<net_connection>& connections() const noexcept { return connections_; }
+    /// True when some lane point has a z other than 0 (the road is not the plane z = 0).
+    bool has_elevation() const noexcept { return has_elevation_; }
     /// The index of `edge` in edges().
     std::size_t edge_index(const net_edge& edge) const noexcept { return static_cast<std::size_t>(&edge - edges_.data()); }
     /// True when some drivable lane of edge `from` connects to a drivable lane of edge `to`.
     bool connected(const net_edge& from, const net_edge& to) const;
     /// The connections from drivable lanes of `from` to drivable lanes of `to`, by from-lane index.
     std::vector<const net_connection*> connections_between(const net_edge& from, const net_edge& to) const;
-    /// The point `pos_m` along the lane's centre line (from its start) and the lane's heading there. Throws
-    /// adas::error when pos_m is outside 0 .. length.
+    /// The point `pos_m` along the lane's centre line (from its start), its height and the lane's heading there.
+    /// Throws adas::error when pos_m is outside 0 .. length.
     pose2 lane_pose(const net_lane& lane, double pos_m) const;
 
 private:
@@ -93,6 +99,7 @@ private:
     std::vector<net_lane> lanes_;
     std::vector<net_connection> connections_;
     std::map<std::string, std::size_t> edge_index_;
+    bool has_elevation_ = false;
 };
 
 /// An edge of a route with how the route leaves it.
