@@ -17,17 +17,17 @@ double wrap_angle(double a)
     return a <= -pi ? a + 2 * pi : a;
 }
 
-lane_reading lane_sensor::read(const road_geometry& road, const vec2& p, double yaw, double visibility_m) const
+lane_reading lane_sensor::read(const road_geometry& road, const vec2& p, double yaw, double visibility_m, double zp) const
 {
     lane_reading r;
-    r.on_road = road.on_surface(p);
+    r.on_road = road.on_surface(p, zp);
     const double range = std::min(camera_.range_m, std::max(visibility_m, 0.0));
     const vec2 heading(std::cos(yaw), std::sin(yaw));
     const vec2 left(-heading.y(), heading.x());
     const vec2 right = -left;
 
-    const auto hits_left = road.cast_lines(p, left, range);
-    const auto hits_right = road.cast_lines(p, right, range);
+    const auto hits_left = road.cast_lines(p, left, range, zp);
+    const auto hits_right = road.cast_lines(p, right, range, zp);
     const auto& segs = road.segments();
 
     if (!hits_left.empty()) r.lane_d_left_m = hits_left.front().perpendicular_m;
@@ -68,17 +68,19 @@ lane_reading lane_sensor::read(const road_geometry& road, const vec2& p, double 
     const double preview = camera_.preview_m;
     const double preview_range = range > preview ? std::sqrt(range * range - preview * preview) : 0.0;
     const vec2 q = p + preview * heading;
+    // The road's height at Q: up to 2 m above P's (grades up to 20 % over the 10 m preview).
+    const double zq = road.has_elevation() ? road.ground_z(q, zp + 2.0) : zp;
     double sum = 0;
     int n = 0;
     if (!hits_left.empty()) {
-        const auto at_q = road.cast_lines(q, left, preview_range);
+        const auto at_q = road.cast_lines(q, left, preview_range, zq);
         if (!at_q.empty()) {
             sum += std::atan2(at_q.front().along_ray_m - hits_left.front().along_ray_m, preview);
             ++n;
         }
     }
     if (!hits_right.empty()) {
-        const auto at_q = road.cast_lines(q, right, preview_range);
+        const auto at_q = road.cast_lines(q, right, preview_range, zq);
         if (!at_q.empty()) { // y = −along on the right
             sum += std::atan2(hits_right.front().along_ray_m - at_q.front().along_ray_m, preview);
             ++n;

@@ -3,7 +3,8 @@
 ///
 /// Measuring point P: on the ground below the vehicle's centre line, camera.x_from_cg_m ahead of the CG (the front
 /// axle in the presets). Horizontal rays go from P to the vehicle's left and right (perpendicular to its heading) and
-/// from the preview point P + preview·heading. A line is seen when it lies within the sight range
+/// from the preview point P + preview·heading, at marker height above the road there (on a net with elevation the
+/// road's height at the preview point is found by a ray down onto the road mesh). A line is seen when it lies within the sight range
 /// min(camera.range_m, visibility) of P (for the preview rays: of P, along the line of sight).
 /// Not seen → the distance outputs are −1, the angles 0 with road_angle_valid false, lane_index −1.
 #include "adas/vehicle/road_geometry.h"
@@ -32,8 +33,10 @@ public:
     /// A camera as the vehicle file describes it.
     explicit lane_sensor(const camera_spec& camera) : camera_(camera) {}
 
-    /// `point` is the measuring point P on the ground, `yaw_rad` the vehicle heading, `visibility_m` the weather's.
-    lane_reading read(const road_geometry& road, const vec2& point, double yaw_rad, double visibility_m) const;
+    /// `point` is the measuring point P on the ground and `ground_z_m` the road's height there, `yaw_rad` the vehicle
+    /// heading, `visibility_m` the weather's.
+    lane_reading read(const road_geometry& road, const vec2& point, double yaw_rad, double visibility_m,
+                      double ground_z_m = 0) const;
 
     const camera_spec& camera() const noexcept { return camera_; }
 
