@@ -40,6 +40,7 @@ struct vehicle_model::ode_world {
         wheel_ray = dCreateRay(nullptr, 1.0);
         dGeomSetCategoryBits(wheel_ray, 0);
         dGeomSetCollideBits(wheel_ray, category_ground);
+        dGeomRaySetClosestHit(wheel_ray, 1); // on the road mesh: the nearest triangle, not any
     }
     ~ode_world()
     {
@@ -49,8 +50,8 @@ struct vehicle_model::ode_world {
     }
 };
 
-vehicle_model::vehicle_model(const vehicle_spec& spec, dGeomID ground)
-    : spec_(spec), ode_world_(std::make_unique<ode_world>()), ground_(ground), tyre_(spec.tyre), engine_(spec.engine),
+vehicle_model::vehicle_model(const vehicle_spec& spec, dGeomID ground, dGeomID road_surface)
+    : spec_(spec), ode_world_(std::make_unique<ode_world>()), ground_(ground), road_surface_(road_surface), tyre_(spec.tyre), engine_(spec.engine),
       transmission_(spec), launch_(spec)
 {
     tyre_.set_nominal_load(spec_.mass_kg * gravity_m_s2 / 4);
@@ -92,11 +93,15 @@ double vehicle_model::static_load_n(bool front) const
 void vehicle_model::place(const pose2& pose, double speed_m_s, int gear)
 {
     dBodyID body = ode_world_->body;
-    dBodySetPosition(body, pose.x_m, pose.y_m, spec_.cg_height_m);
-    dMatrix3 r;
-    dRFromAxisAndAngle(r, 0, 0, 1, pose.yaw_rad);
-    dBodySetRotation(body, r);
-    dBodySetLinearVel(body, speed_m_s * std::cos(pose.yaw_rad), speed_m_s * std::sin(pose.yaw_rad), 0);
+    if (!road_surface_) {
+        dBodySetPosition(body, pose.x_m, pose.y_m, spec_.cg_height_m);
+        dMatrix3 r;
+        dRFromAxisAndAngle(r, 0, 0, 1, pose.yaw_rad);
+        dBodySetRotation(body, r);
+        dBodySetLinearVel(body, speed_m_s * std::cos(pose.yaw_rad), speed_m_s * std::sin(pose.yaw_rad), 0);
+    } else {
+        place_on_road(pose, speed_m_s);
+    }
     dBodySetAngularVel(body, 0, 0, 0);
     dBodySetForce(body, 0, 0, 0);
     dBodySetTorque(body, 0, 0, 0);
@@ -123,6 +128,43 @@ void vehicle_model::place(const pose2& pose, double speed_m_s, int gear)
     clutch_engagement_ = gear != 0 && launch_.locked() ? 1.0 : 0.0;
     engine_torque_nm_ = 0;
     accel_long_ = accel_lat_ = 0;
+}
+
+void vehicle_model::place_on_road(const pose2& pose, double speed_m_s)
+{
+    // The ground under the four wheels of the level car at the pose, by rays straight down.
+    const double c = std::cos(pose.yaw_rad), s = std::sin(pose.yaw_rad);
+    dVector4 plane;
+    dGeomPlaneGetParams(ground_, plane);
+    const double top = pose.z_m + 2.0;
+    dGeomID ray = ode_world_->wheel_ray;
+    dGeomRaySetLength(ray, std::max(top - plane[3], 0.0) + 1.0);
+    std::array<double, 4> z{};
+    for (int i = 0; i < 4; ++i) {
+        const vec3& a = wheels_[i].attachment_body;
+        dGeomRaySet(ray, pose.x_m + c * a.x() - s * a.y(), pose.y_m + s * a.x() + c * a.y(), top, 0, 0, -1);
+        dContactGeom hit;
+        z[i] = nearest_ground_hit(ray, ground_, road_surface_, hit) ? top - hit.depth : pose.z_m;
+    }
+    // The plane through them (front/rear and left/right means): pitch along the heading, roll across it.
+    const double zf = 0.5 * (z[front_left] + z[front_right]), zr = 0.5 * (z[rear_left] + z[rear_right]);
+    const double zl = 0.5 * (z[front_left] + z[rear_left]), zrt = 0.5 * (z[front_right] + z[rear_right]);
+    const double track = 0.5 * (spec_.track_front_m + spec_.track_rear_m);
+    const double climb = std::atan2(zf - zr, spec_.wheelbase_m), bank = std::atan2(zl - zrt, track);
+    const Eigen::Matrix3d rot = (Eigen::AngleAxisd(pose.yaw_rad, vec3::UnitZ()) *
+                                 Eigen::AngleAxisd(-climb, vec3::UnitY()) * Eigen::AngleAxisd(bank, vec3::UnitX()))
+                                    .toRotationMatrix();
+    // The CG above the ground point below it, at cg_height perpendicular to that plane.
+    const double z_ground = zr + (zf - zr) * spec_.cg_to_rear_axle_m() / spec_.wheelbase_m;
+    dBodySetPosition(ode_world_->body, pose.x_m, pose.y_m, z_ground + spec_.cg_height_m / rot(2, 2));
+    dMatrix3 r;
+    for (int i = 0; i < 3; ++i) {
+        for (int j = 0; j < 3; ++j) r[i * 4 + j] = rot(i, j);
+        r[i * 4 + 3] = 0;
+    }
+    dBodySetRotation(ode_world_->body, r);
+    const vec3 v = speed_m_s * rot.col(0);
+    dBodySetLinearVel(ode_world_->body, v.x(), v.y(), v.z());
 }
 
 vec3 vehicle_model::position() const { return to_vec3(dBodyGetPosition(ode_world_->body)); }
@@ -182,6 +224,8 @@ std::optional<std::string> vehicle_model::step(const vehicle_controls& in, doubl
     // Suspension: a ray from each strut top along −z_body finds the ground.
     std::array<double, 4> rate{};
     std::array<vec3, 4> contact_point{};
+    const vec3 up(0, 0, 1);
+    std::array<vec3, 4> normal{up, up, up, up}; ///< ground normal at the contact, upwards
     const double strut = spec_.travel_m + r;
     dGeomRaySetLength(ode_world_->wheel_ray, strut);
     for (int i = 0; i < 4; ++i) {
@@ -190,11 +234,15 @@ std::optional<std::string> vehicle_model::step(const vehicle_controls& in, doubl
         const vec3 down = -ez;
         dGeomRaySet(ode_world_->wheel_ray, top.x(), top.y(), top.z(), down.x(), down.y(), down.z());
         dContactGeom c;
-        ws.contact = dCollide(ode_world_->wheel_ray, ground_, 1, &c, sizeof(dContactGeom)) > 0;
+        ws.contact = nearest_ground_hit(ode_world_->wheel_ray, ground_, road_surface_, c);
         if (ws.contact) {
             ws.compression_m = strut - c.depth;
             rate[i] = down.dot(v + w.cross(top - p));
             contact_point[i] = to_vec3(c.pos);
+            if (road_surface_) { // the mesh's triangle normal (ODE's sign depends on the winding: make it point up)
+                const vec3 n = to_vec3(c.normal);
+                normal[i] = n.z() < 0 ? -n : n;
+            }
         } else {
             ws.compression_m = 0;
             rate[i] = 0;
@@ -212,8 +260,10 @@ std::optional<std::string> vehicle_model::step(const vehicle_controls& in, doubl
         fz[i] = std::max(0.0, f);
     }
 
-    // Tyres at the current wheel speeds, and their slope in ω for the implicit spin update.
-    const vec3 up(0, 0, 1);
+    // Tyres at the current wheel speeds, and their slope in ω for the implicit spin update. The tyre's frame lies in
+    // the ground's plane at the contact (x along the wheel heading projected into it, y left in it), the normal
+    // force along the ground normal: on a grade the ground's reaction then leaves the weight's component along the
+    // slope to the tyres, and a car without brakes rolls down.
     std::array<vec3, 4> fwd{}, lat{};
     std::array<double, 4> vx{}, vy{}, mu{}, f0{}, k_omega{}, friction{};
     const double brake = std::clamp(in.brake, 0.0, 1.0);
@@ -221,9 +271,10 @@ std::optional<std::string> vehicle_model::step(const vehicle_controls& in, doubl
         wheel_state& ws = wheels_[i];
         const vec3 heading_body(std::cos(ws.steer_rad), std::sin(ws.steer_rad), 0);
         vec3 f = rot * heading_body;
-        f.z() = 0;
+        if (road_surface_) f -= f.dot(normal[i]) * normal[i];
+        else f.z() = 0; // the plane z = 0 (kept as it was: bit-identical results on flat nets)
         fwd[i] = f.normalized();
-        lat[i] = up.cross(fwd[i]);
+        lat[i] = normal[i].cross(fwd[i]);
         ws.load_n = fz[i];
         if (!ws.contact || fz[i] <= 0) continue;
         const vec3 vc = v + w.cross(contact_point[i] - p);
@@ -273,7 +324,7 @@ std::optional<std::string> vehicle_model::step(const vehicle_controls& in, doubl
         ws.fy_n = tf.fy_n;
         ws.kappa = sl.kappa;
         ws.slip_angle_rad = std::atan(sl.tan_alpha);
-        const vec3 f = tf.fx_n * fwd[i] + tf.fy_n * lat[i] + fz[i] * up;
+        const vec3 f = tf.fx_n * fwd[i] + tf.fy_n * lat[i] + fz[i] * normal[i];
         dBodyAddForceAtPos(body, f.x(), f.y(), f.z(), contact_point[i].x(), contact_point[i].y(), contact_point[i].z());
     }
     // Aerodynamic drag at the CG (no lift, no pitching moment).

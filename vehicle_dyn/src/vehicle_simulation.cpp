@@ -53,7 +53,7 @@ vehicle_simulation::vehicle_simulation(const simulation_config& config, std::fun
     } else {
         road_ = std::make_unique<road_geometry>();
     }
-    model_ = std::make_unique<vehicle_model>(spec_, road_->ground());
+    model_ = std::make_unique<vehicle_model>(spec_, road_->ground(), road_->road_surface());
 
     pose2 start{config_.start_x_m, config_.start_y_m, config_.start_yaw_rad};
     if (!config_.start_edge.empty()) {
@@ -61,6 +61,8 @@ vehicle_simulation::vehicle_simulation(const simulation_config& config, std::fun
             throw adas::error("start_edge '" + config_.start_edge + "' needs a net (set the parameter net, or give start_x/start_y/start_yaw)");
         const net_lane& lane = network_->lane(config_.start_edge, config_.start_lane);
         start = network_->lane_pose(lane, config_.start_pos_m);
+    } else if (road_->has_elevation()) {
+        start.z_m = road_->ground_z(vec2(start.x_m, start.y_m)); // the highest road there (or the plane)
     }
     model_->place(start, config_.start_speed_m_s, config_.start_gear);
     set_weather(config_.conditions);
@@ -107,6 +109,7 @@ void vehicle_simulation::update_outputs()
     const vec3 cg = m.position();
     o.x_m = cg.x();
     o.y_m = cg.y();
+    o.z_m = cg.z();
     o.yaw_rad = m.yaw_rad();
     o.speed_m_s = m.forward_speed_m_s();
     o.yaw_rate_rad_s = m.yaw_rate_rad_s();
@@ -124,9 +127,12 @@ void vehicle_simulation::update_outputs()
     o.mu = m.surface_mu();
     o.pitch_rad = m.pitch_rad();
     o.roll_rad = m.roll_rad();
-    // The camera's measuring point: on the ground below the body's x axis, x_from_cg ahead of the CG.
+    // The camera's measuring point: on the ground below the body's x axis, x_from_cg ahead of the CG (on a net with
+    // elevation: the road's height there, by a ray down from 1 m above that body point).
     const vec3 p = m.body_point(vec3(spec_.camera.x_from_cg_m, 0, 0));
-    o.lane = camera_.read(*road_, vec2(p.x(), p.y()), o.yaw_rad, config_.conditions.visibility_m);
+    const vec2 p2(p.x(), p.y());
+    const double ground_z = road_->has_elevation() ? road_->ground_z(p2, p.z() + 1.0) : 0.0;
+    o.lane = camera_.read(*road_, p2, o.yaw_rad, config_.conditions.visibility_m, ground_z);
 }
 
 } // namespace adas::vehicle

@@ -77,6 +77,7 @@ public:
         v.bind("mu", out_.mu).output();
         v.bind("pitch", out_.pitch_rad).output().unit("rad");
         v.bind("roll", out_.roll_rad).output().unit("rad");
+        v.bind("z", out_.z_m).output().unit("m").description("CG height, net coordinates");
     }
 
     void instantiate(const fip::instance_info& info) override { resources_ = info.resource_dir; }

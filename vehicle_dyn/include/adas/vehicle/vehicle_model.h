@@ -49,15 +49,19 @@ struct wheel_state {
 /// The ODE vehicle.
 class vehicle_model {
 public:
-    /// `ground` is the plane the wheels' rays are cast against (road_geometry::ground()). Throws adas::error when the
-    /// vehicle file's suspension cannot carry the static load.
-    vehicle_model(const vehicle_spec& spec, dGeomID ground);
+    /// `ground` is the plane the wheels' rays are cast against (road_geometry::ground()), `road_surface` the road
+    /// mesh above it on a net with elevation (road_geometry::road_surface(), else nullptr): a wheel stands on the
+    /// nearer of the two, its forces in the plane of that contact. Throws adas::error when the vehicle file's
+    /// suspension cannot carry the static load.
+    vehicle_model(const vehicle_spec& spec, dGeomID ground, dGeomID road_surface = nullptr);
     ~vehicle_model();
     vehicle_model(const vehicle_model&) = delete;
     vehicle_model& operator=(const vehicle_model&) = delete;
 
     /// Puts the vehicle at rest height on the ground at `pose` (the CG above x, y), moving forward at `speed_m_s`
-    /// with wheels rolling freely and `gear` engaged (engine at the matching speed, at least idle).
+    /// with wheels rolling freely and `gear` engaged (engine at the matching speed, at least idle). With a road mesh
+    /// the body is pitched and rolled to the ground under its four wheels (found by rays down from 2 m above
+    /// pose.z_m) and its CG put at rest height above that plane; else it stands level on the plane z = 0.
     void place(const pose2& pose, double speed_m_s, int gear);
     /// Friction coefficient of the surface relative to the tyre's dry value (surface × weather) [-].
     void set_surface_friction(double factor) { surface_friction_ = factor; }
@@ -71,7 +75,7 @@ public:
     vec3 angular_velocity() const;   ///< world frame [rad/s]
     Eigen::Matrix3d rotation() const; ///< body → world
     double yaw_rad() const;          ///< heading of the body x axis, 0 = +x, CCW (−π, π]
-    double pitch_rad() const;        ///< nose down positive [rad]
+    double pitch_rad() const;        ///< nose down positive [rad] (uphill on a grade g: about −atan g)
     double roll_rad() const;         ///< right side down positive [rad]
     double forward_speed_m_s() const; ///< velocity along the body x axis (negative when reversing)
     double lateral_speed_m_s() const; ///< velocity along the body y axis
@@ -102,6 +106,7 @@ public:
 
 private:
     struct ode_world; ///< world + body, destroyed in order
+    void place_on_road(const pose2& pose, double speed_m_s);
     void solve_driven_axle(double dt, double engine_torque, double clutch_capacity, double ratio,
                            const std::array<double, 4>& f0, const std::array<double, 4>& k_omega,
                            const std::array<double, 4>& friction_capacity, std::array<double, 4>& omega_new,
@@ -112,6 +117,7 @@ private:
     ode_library ode_;
     std::unique_ptr<ode_world> ode_world_;
     dGeomID ground_;
+    dGeomID road_surface_;
     tyre_model tyre_;
     engine_model engine_;
     transmission transmission_;

@@ -24,7 +24,7 @@ struct simulation_config {
     std::string net;               ///< SUMO .net.xml path, or a name (country, city) of build/sumo_nets; empty: flat ground, no lines
     std::string start_edge;        ///< start on this edge's lane (when set) ...
     int start_lane = 0;            ///< ... lane index (0 = rightmost) ...
-    double start_pos_m = 10;       ///< ... this far along the lane: the CG is put there, heading along the lane
+    double start_pos_m = 10;       ///< ... this far along the lane: the CG is put there, heading along the lane, on the road's z
     double start_x_m = 0, start_y_m = 0, start_yaw_rad = 0; ///< the CG pose when start_edge is empty
     double start_speed_m_s = 0;    ///< initial forward speed
     int start_gear = 0;            ///< gear engaged at the start (−1, 0, 1..n); must suit start_speed
@@ -60,7 +60,8 @@ struct simulation_outputs {
     double clutch = 1;                 ///< clutch engagement 0..1
     int gear_status = 0;               ///< 0 ok, 1 not a gear, 2 direction change at speed, 3 would over-rev
     double mu = 1;                     ///< tyre–road friction coefficient in use (dry μ × surface × weather)
-    double pitch_rad = 0, roll_rad = 0;
+    double pitch_rad = 0, roll_rad = 0; ///< nose down / right side down positive (uphill: pitch ≈ −atan(grade))
+    double z_m = 0;                    ///< CG height, net coordinates (on a flat net: the rest height above z = 0)
 };
 
 /// Vehicle + road + sensors.
