@@ -12,7 +12,7 @@ if(NOT NETCONVERT)
 endif()
 set(test_net_dir ${CMAKE_CURRENT_BINARY_DIR}/nets)
 set(test_nets)
-foreach(net straight curve cross)
+foreach(net straight curve cross grade crest)
   set(src ${CMAKE_CURRENT_SOURCE_DIR}/nets)
   add_custom_command(OUTPUT ${test_net_dir}/${net}.net.xml
     COMMAND ${CMAKE_COMMAND} -E make_directory ${test_net_dir}
@@ -24,6 +24,16 @@ foreach(net straight curve cross)
     COMMENT "netconvert test net ${net}" VERBATIM)
   list(APPEND test_nets ${test_net_dir}/${net}.net.xml)
 endforeach()
+# An OpenDRIVE import with elevation (a 1.5 % grade on road 1, a 7 m crest on road 4), as tests/nets imports it.
+add_custom_command(OUTPUT ${test_net_dir}/small_roads.net.xml
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${test_net_dir}
+  COMMAND ${CMAKE_COMMAND} -E env SUMO_HOME=/usr/share/sumo
+          ${NETCONVERT} --opendrive-files ${PROJECT_SOURCE_DIR}/tests/nets/small_roads.xodr
+          --output-file ${test_net_dir}/small_roads.net.xml --offset.disable-normalization true --no-turnarounds true
+          --junctions.corner-detail 5 --opendrive.import-all-lanes false --no-warnings true
+  DEPENDS ${PROJECT_SOURCE_DIR}/tests/nets/small_roads.xodr
+  COMMENT "netconvert test net small_roads (OpenDRIVE)" VERBATIM)
+list(APPEND test_nets ${test_net_dir}/small_roads.net.xml)
 add_custom_target(vehicle_test_nets DEPENDS ${test_nets})
 
 function(adas_vehicle_test name)
@@ -43,6 +53,7 @@ adas_vehicle_test(test_powertrain test_powertrain.cpp)
 adas_vehicle_test(test_vehicle_dynamics test_vehicle_dynamics.cpp)
 adas_vehicle_test(test_road_sensors test_road_sensors.cpp)
 adas_vehicle_test(test_road_network test_road_network.cpp)
+adas_vehicle_test(test_road_elevation test_road_elevation.cpp)
 
 # End to end through the master: needs the FIP adapter (vehicle.fmu) and the scripted driver FMU.
 if(TARGET vehicle_fmu AND TARGET adas-cosim)
