@@ -214,6 +214,9 @@ void random_trips(const fs::path& net, const fs::path& trips, double per_hour, i
                                         "--seed", std::to_string(seed), "--begin", "0", "--end", number(end_s),
                                         "--period", number(3600.0 / per_hour), "--fringe-factor", "10",
                                         "--vehicle-class", "passenger", "--validate", "--prefix", "bg",
+                                        // --validate routes the trips with duarouter into this file (by default
+                                        // routes.rou.xml in the working directory)
+                                        "--route-file", fs::absolute(trips).string() + ".rou.xml",
                                         "--trip-attributes", "departLane=\"best\" departSpeed=\"max\""};
     const fs::path out_log = fs::path(trips.string() + ".log");
     const int rc = run_tool(argv, out_log);

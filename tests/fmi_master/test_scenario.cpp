@@ -83,8 +83,10 @@ TEST(Scenario, FromANetWithAGivenRouteEveryPathIsRelativeToTheSsd)
 TEST(Scenario, AnOpenStreetMapIsImportedOnceAndGetsAnAutomaticRoute)
 {
     temp_dir d;
-    const std::string cmd = cosim() + " scenario --osm " + (nets / "small_town.osm").string() + " --out " +
-                            (d / "town").string();
+    // run in a folder of its own: nothing may be written into the working directory
+    std::filesystem::create_directories(d / "cwd");
+    const std::string cmd = "cd " + (d / "cwd").string() + " && " + cosim() + " scenario --osm " +
+                            (nets / "small_town.osm").string() + " --out " + (d / "town").string();
     const auto first = run_command(cmd);
     ASSERT_EQ(first.exit_code, 0) << first.output;
     EXPECT_NE(first.output.find("imported by `"), std::string::npos) << first.output;
@@ -98,6 +100,7 @@ TEST(Scenario, AnOpenStreetMapIsImportedOnceAndGetsAnAutomaticRoute)
     EXPECT_NE(second.output.find("imported before from the same"), std::string::npos) << second.output;
     // the same seed, the same route
     EXPECT_EQ(record(d / "town")["route"], j["route"]);
+    EXPECT_TRUE(std::filesystem::is_empty(d / "cwd"));
 }
 
 TEST(Scenario, AnOpenDriveFileIsImported)

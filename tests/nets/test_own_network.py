@@ -57,7 +57,8 @@ def main():
             subprocess.run(["netgenerate", *NETGENERATE["spider"], *GEN, "-o", str(net)], check=True, env=env,
                            capture_output=True)
             subprocess.run(["/usr/bin/python3", "/usr/share/sumo/tools/randomTrips.py", "-n", str(net), "-o",
-                            str(work / "town.trips.xml"), "--period", "4", "--end", "600", "--seed", "3", "--validate"],
+                            str(work / "town.trips.xml"), "--period", "4", "--end", "600", "--seed", "3", "--validate",
+                            "--route-file", str(work / "town.rou.xml")],
                            check=True, env=env, capture_output=True, cwd=work)
             (work / "town.sumocfg").write_text(
                 '<configuration>\n  <input>\n    <net-file value="town.net.xml"/>\n'
