@@ -435,7 +435,8 @@ std::string resolve_path_value(const std::string& declared_type, const std::stri
     const fs::path there = (base / p).lexically_normal();
     std::error_code ec;
     // a bare name (city, car) with no such file next to the naming file is the FMU's own name for something
-    if (declared_type == "adas.PathOrName" && value.find('/') == std::string::npos && !fs::exists(there, ec)) return value;
+    if (declared_type == "adas.PathOrName" && value.find('/') == std::string::npos && !fs::is_regular_file(there, ec))
+        return value;
     return there.string();
 }
 

@@ -448,6 +448,8 @@ TEST(PathRule, APathIsRelativeToTheFileThatNamesIt)
     EXPECT_EQ(resolve_path_value("adas.Path", "", base), "");
     // a bare name is a built-in name unless such a file is there
     EXPECT_EQ(resolve_path_value("adas.PathOrName", "country", base), "country");
+    std::filesystem::create_directory(d / "car"); // a folder of that name is no file
+    EXPECT_EQ(resolve_path_value("adas.PathOrName", "car", base), "car");
     EXPECT_EQ(resolve_path_value("adas.PathOrName", "city", base), (base / "city").string());
     EXPECT_EQ(resolve_path_value("adas.PathOrName", "nets/a.sumocfg", base), (base / "nets" / "a.sumocfg").string());
     // other strings are not paths
