@@ -10,7 +10,8 @@ oscillation.
       --case grid --sc none [--work DIR]
 
 Cases: grid, spider, random_1, random_2 (netgenerate, made here), small_town, small_roads (the OSM and OpenDRIVE
-files of tests/nets/), motorway (tests/nets/motorway.osm: the Landstraße, the on-ramp and 2.5 km of motorway),
+files of tests/nets/), motorway (tests/nets/motorway.osm: the Landstraße, the on-ramp, 2.6 km of motorway at
+120 km/h, the off-ramp and back),
 foreign_sumocfg (a SUMO configuration as another project would have it: a netgenerate spider with its own demand
 from randomTrips.py, no ego vehicle type, run with --sumocfg).
 """
@@ -36,8 +37,10 @@ NETGENERATE = {
 FILES = {
     "small_town": ["--osm", HERE / "small_town.osm"],
     "small_roads": ["--opendrive", HERE / "small_roads.xodr"],
-    # the feeding road, the on-ramp and the motorway (tests/nets/README.md "Routes"), at 120 km/h
-    "motorway": ["--osm", HERE / "motorway.osm", "--ego-route", "1002#0,1000#1", "--ego-speed", "120"],
+    # the Landstraße, the on-ramp, 2.6 km of motorway, the off-ramp and the local road back to the Landstraße
+    # (4.7 km, 4 turns; tests/nets/README.md), at 120 km/h
+    "motorway": ["--osm", HERE / "motorway.osm", "--ego-speed", "120", "--ego-route",
+                 "1002#0,1003,1000#1-AddedOnRampEdge,1000#1,1000#1-AddedOffRampEdge,1004,1005,1002#3"],
 }
 
 
@@ -85,10 +88,9 @@ def main():
         rms = 0.15 if args.sc != "none" else 0.25
         checks = ["route_completed", "off_road_s<=0", "red_light_violations<=0", "ego_collisions<=0",
                   f"rms_offset<={rms}", "not_growing"]
+        checks += ["route_length>=1000", "turns_done>=3"]
         if args.case == "motorway":
-            checks += ["max_offset_above_100<=0.5", "route_length>=2000"]
-        else:
-            checks += ["route_length>=1000", "turns_done>=3"]
+            checks += ["max_offset_above_100<=0.5", "route_length>=4000"]
         m = subprocess.run([sys.executable, HERE.parent.parent / "scripts" / "drive_metrics.py", out,
                             *[a for c in checks for a in ("--check", c)]], capture_output=True, text=True)
         print(m.stdout, m.stderr, sep="\n")
