@@ -40,6 +40,7 @@ list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(adas_sanitize) # ADAS_SANITIZE=address;undefined|thread, before any target
 include(adas_fmu)
 include(fip_fmu)
+include(adas_test_nets)
 
 # ADAS_FUZZ: a clang tree of only the libFuzzer targets of fuzz/ (docs/fuzzing.md; scripts/fuzz.sh configures it).
 option(ADAS_FUZZ "Build only the libFuzzer targets of fuzz/ (needs clang)" OFF)

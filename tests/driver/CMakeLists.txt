@@ -31,15 +31,8 @@ if(NETCONVERT)
     string(REPLACE ":" ";" spec ${spec})
     list(GET spec 0 net)
     list(GET spec 1 src)
-    add_custom_command(OUTPUT ${driver_net_dir}/${net}.net.xml
-      COMMAND ${CMAKE_COMMAND} -E make_directory ${driver_net_dir}
-      COMMAND ${CMAKE_COMMAND} -E env SUMO_HOME=/usr/share/sumo
-              ${NETCONVERT} --node-files ${src}/${net}.nod.xml --edge-files ${src}/${net}.edg.xml
-              --output-file ${driver_net_dir}/${net}.net.xml --offset.disable-normalization true --precision 4
-              --no-turnarounds true --no-warnings true
-      DEPENDS ${src}/${net}.nod.xml ${src}/${net}.edg.xml
-      COMMENT "netconvert driver test net ${net}" VERBATIM)
-    list(APPEND driver_nets ${driver_net_dir}/${net}.net.xml)
+    adas_plain_test_net(built NAME ${net} SOURCE_DIR ${src} OUTPUT_DIR ${driver_net_dir})
+    list(APPEND driver_nets ${built})
   endforeach()
   add_custom_target(driver_test_nets DEPENDS ${driver_nets})
   foreach(t test_route_path test_driver_route)

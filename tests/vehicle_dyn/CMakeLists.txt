@@ -13,16 +13,8 @@ endif()
 set(test_net_dir ${CMAKE_CURRENT_BINARY_DIR}/nets)
 set(test_nets)
 foreach(net straight curve cross grade crest)
-  set(src ${CMAKE_CURRENT_SOURCE_DIR}/nets)
-  add_custom_command(OUTPUT ${test_net_dir}/${net}.net.xml
-    COMMAND ${CMAKE_COMMAND} -E make_directory ${test_net_dir}
-    COMMAND ${CMAKE_COMMAND} -E env SUMO_HOME=/usr/share/sumo
-            ${NETCONVERT} --node-files ${src}/${net}.nod.xml --edge-files ${src}/${net}.edg.xml
-            --output-file ${test_net_dir}/${net}.net.xml --offset.disable-normalization true --precision 4
-            --no-turnarounds true --no-warnings true
-    DEPENDS ${src}/${net}.nod.xml ${src}/${net}.edg.xml
-    COMMENT "netconvert test net ${net}" VERBATIM)
-  list(APPEND test_nets ${test_net_dir}/${net}.net.xml)
+  adas_plain_test_net(built NAME ${net} SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/nets OUTPUT_DIR ${test_net_dir})
+  list(APPEND test_nets ${built})
 endforeach()
 # An OpenDRIVE import with elevation (a 1.5 % grade on road 1, a 7 m crest on road 4), as tests/nets imports it.
 add_custom_command(OUTPUT ${test_net_dir}/small_roads.net.xml
