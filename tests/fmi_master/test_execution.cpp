@@ -2,6 +2,7 @@
 // Gauss-Seidel, thread-count invariance, asynchronous FMUs, and error paths.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "adas/core/error.h"
@@ -398,6 +399,30 @@ TEST(Execution, RecordPatternsSelectColumns)
     std::vector<std::string> names;
     for (const auto& p : ex.probes()) names.push_back(p.name);
     EXPECT_EQ(names, (std::vector<std::string>{"gain.u", "gain.y", "gain.k", "integ.x"}));
+}
+
+TEST(Execution, APlusPatternAddsToTheOutputs)
+{
+    temp_dir d;
+    auto sys = ssp::load_system_structure(chain().write(d));
+    master::execution_options all;
+    master::execution outputs(sys, all);
+    std::vector<std::string> names;
+    for (const auto& p : outputs.probes()) names.push_back(p.name);
+    master::execution_options plus;
+    plus.record = {"+gain.k"};
+    master::execution ex(sys, plus);
+    std::vector<std::string> with_k;
+    for (const auto& p : ex.probes()) with_k.push_back(p.name);
+    EXPECT_EQ(std::count(with_k.begin(), with_k.end(), "gain.k"), 1);
+    EXPECT_EQ(std::count(names.begin(), names.end(), "gain.k"), 0);
+    for (const auto& n : names) EXPECT_EQ(std::count(with_k.begin(), with_k.end(), n), 1) << n;
+    EXPECT_EQ(with_k.size(), names.size() + 1);
+    master::execution_options wrong;
+    wrong.record = {"+gain.zzz"};
+    ssd_builder b;
+    b.component("gain", "gain");
+    EXPECT_NE(construction_error(b, wrong).find("matches no variable"), std::string::npos);
 }
 
 TEST(Execution, AnExternalInputIsSetBetweenStepsAndReachesTheFmu)

@@ -186,7 +186,7 @@ TEST_F(SystemStructure, LoadsAFullSystem)
   </ssd:System>
   <ssd:DefaultExperiment startTime="0.5" stopTime="10">
     <ssd:Annotations>
-      <ssc:Annotation type="org.adas-cosim.master"><adas:Master baseStep="0.002"/></ssc:Annotation>
+      <ssc:Annotation type="org.adas-cosim.master"><adas:Master baseStep="0.002" record="+g.k  i.*"/></ssc:Annotation>
     </ssd:Annotations>
   </ssd:DefaultExperiment>
 </ssd:SystemStructureDescription>
@@ -196,6 +196,7 @@ TEST_F(SystemStructure, LoadsAFullSystem)
 
     EXPECT_EQ(s.file, p);
     EXPECT_EQ(s.name, "demo");
+    EXPECT_EQ(s.record, (std::vector<std::string>{"+g.k", "i.*"}));
     ASSERT_EQ(s.components.size(), 3u);
 
     const component& g = s.components[0];
