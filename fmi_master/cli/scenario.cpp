@@ -292,17 +292,53 @@ bool too_tight(const road_network& net, const adas::vehicle::net_connection& c)
     return turn > 0.3 && length / turn < min_turn_radius;
 }
 
-/// Routes by travel time from `start` to every edge (Dijkstra over the connections a passenger car may use), with
-/// their length and junction turns: the candidates of --ego-route auto.
-std::vector<route_choice> routes_from(const road_network& net, std::size_t start)
+/// The road graph a passenger car may use, built once for every start of --ego-route auto: per edge its length and
+/// speed (first drivable lane) and where it leads (edge, direction, internal lanes' length; first connection each),
+/// turnarounds and turns tighter than a car can drive left out.
+struct road_graph {
+    struct arc {
+        std::size_t to;
+        char dir;
+        double via_m;
+    };
+    std::vector<double> length_m, speed_mps;
+    std::vector<std::vector<arc>> next;
+
+    explicit road_graph(const road_network& net)
+    {
+        const auto& edges = net.edges();
+        const auto& lanes = net.lanes();
+        length_m.assign(edges.size(), 0.0);
+        speed_mps.assign(edges.size(), 1.0);
+        next.resize(edges.size());
+        for (std::size_t e = 0; e < edges.size(); ++e) {
+            for (std::size_t li : edges[e].lanes)
+                if (lanes[li].drivable) {
+                    length_m[e] = lanes[li].length_m;
+                    speed_mps[e] = std::max(lanes[li].speed_mps, 1.0);
+                    break;
+                }
+            std::map<std::size_t, arc> first; // by target edge: the first connection
+            for (std::size_t li : edges[e].lanes) {
+                if (!lanes[li].drivable) continue;
+                for (std::size_t ci : lanes[li].links) {
+                    const auto& c = net.connections()[ci];
+                    if (!lanes[c.to_lane].drivable || c.dir == 't' || too_tight(net, c)) continue;
+                    double via = 0;
+                    for (std::size_t v : c.via) via += lanes[v].length_m;
+                    first.emplace(lanes[c.to_lane].edge, arc{lanes[c.to_lane].edge, c.dir, via});
+                }
+            }
+            for (const auto& [to, a] : first) next[e].push_back(a);
+        }
+    }
+};
+
+/// Routes by travel time from `start` to every edge (Dijkstra over `graph`), with their length and junction turns:
+/// the candidates of --ego-route auto.
+std::vector<route_choice> routes_from(const road_network& net, const road_graph& graph, std::size_t start)
 {
     const auto& edges = net.edges();
-    const auto& lanes = net.lanes();
-    auto edge_length = [&](std::size_t e) {
-        for (std::size_t li : edges[e].lanes)
-            if (lanes[li].drivable) return std::pair{lanes[li].length_m, std::max(lanes[li].speed_mps, 1.0)};
-        return std::pair{0.0, 1.0};
-    };
     const std::size_t n = edges.size();
     std::vector<double> time(n, INFINITY), length(n, 0);
     std::vector<int> turns(n, 0);
@@ -310,33 +346,20 @@ std::vector<route_choice> routes_from(const road_network& net, std::size_t start
     using item = std::pair<double, std::size_t>;
     std::priority_queue<item, std::vector<item>, std::greater<>> queue;
     time[start] = 0;
-    length[start] = edge_length(start).first;
+    length[start] = graph.length_m[start];
     queue.push({0, start});
     while (!queue.empty()) {
         const auto [t, e] = queue.top();
         queue.pop();
         if (t > time[e]) continue;
-        std::map<std::size_t, std::pair<char, double>> next; // edge → (dir, via length), first connection
-        for (std::size_t li : edges[e].lanes) {
-            if (!lanes[li].drivable) continue;
-            for (std::size_t ci : lanes[li].links) {
-                const auto& c = net.connections()[ci];
-                if (!lanes[c.to_lane].drivable || c.dir == 't') continue;
-                double via = 0;
-                for (std::size_t v : c.via) via += lanes[v].length_m;
-                if (too_tight(net, c)) continue;
-                next.emplace(lanes[c.to_lane].edge, std::pair{c.dir, via});
-            }
-        }
-        for (const auto& [to, how] : next) {
-            const auto [len, speed] = edge_length(to);
-            const double nt = t + (len + how.second) / speed;
-            if (nt < time[to]) {
-                time[to] = nt;
-                length[to] = length[e] + how.second + len;
-                turns[to] = turns[e] + (how.first != 's' ? 1 : 0);
-                pred[to] = e;
-                queue.push({nt, to});
+        for (const auto& a : graph.next[e]) {
+            const double nt = t + (graph.length_m[a.to] + a.via_m) / graph.speed_mps[a.to];
+            if (nt < time[a.to]) {
+                time[a.to] = nt;
+                length[a.to] = length[e] + a.via_m + graph.length_m[a.to];
+                turns[a.to] = turns[e] + (a.dir != 's' ? 1 : 0);
+                pred[a.to] = e;
+                queue.push({nt, a.to});
             }
         }
     }
@@ -369,10 +392,11 @@ route_choice choose_route(const road_network& net, const scenario_args& a, const
     }
     std::mt19937_64 rng(static_cast<std::uint64_t>(a.seed));
     std::shuffle(starts.begin(), starts.end(), rng);
+    const road_graph graph(net);
     route_choice longest;
     int routed = 0;
     for (std::size_t s : starts) {
-        auto candidates = routes_from(net, s);
+        auto candidates = routes_from(net, graph, s);
         std::sort(candidates.begin(), candidates.end(), [](const route_choice& x, const route_choice& y) {
             return x.length != y.length ? x.length < y.length : x.edges < y.edges;
         });
