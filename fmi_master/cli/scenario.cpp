@@ -536,12 +536,21 @@ weather_values weather_of(const std::string& w)
     throw adas::error("--weather '" + w + "': use clear, rain, heavy-rain, fog or snow");
 }
 
+/// The map input given (the first of --sumocfg, --net, --osm, --opendrive) and its option's name.
+std::pair<std::string, std::string> map_input(const scenario_args& a)
+{
+    if (!a.sumocfg.empty()) return {"--sumocfg", a.sumocfg};
+    if (!a.net.empty()) return {"--net", a.net};
+    if (!a.osm.empty()) return {"--osm", a.osm};
+    return {"--opendrive", a.opendrive};
+}
+
 } // namespace
 
 std::string scenario_name(const scenario_args& a)
 {
     if (!a.name.empty()) return a.name;
-    const std::string input = !a.sumocfg.empty() ? a.sumocfg : !a.net.empty() ? a.net : !a.osm.empty() ? a.osm : a.opendrive;
+    const std::string input = map_input(a).second;
     std::string name = fs::path(input).filename().string();
     name = name.substr(0, name.find('.'));
     for (char& c : name)
@@ -568,8 +577,8 @@ scenario_files make_scenario(const scenario_args& a)
     if (tmpl == templates.end()) throw adas::error("--sc '" + a.sc + "': use none, adas, sca, scb, scc or scd");
     const weather_values weather = weather_of(a.weather);
 
-    const std::string input = !a.sumocfg.empty() ? a.sumocfg : !a.net.empty() ? a.net : !a.osm.empty() ? a.osm : a.opendrive;
-    require_file(!a.sumocfg.empty() ? "--sumocfg" : !a.net.empty() ? "--net" : !a.osm.empty() ? "--osm" : "--opendrive", input);
+    const auto [option, input] = map_input(a);
+    require_file(option, input);
     const std::string name = scenario_name(a);
     const fs::path out = fs::absolute(a.out.empty() ? fs::path("scenarios") / name : fs::path(a.out)).lexically_normal();
     std::error_code ec;
