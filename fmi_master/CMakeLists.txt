@@ -48,7 +48,7 @@ install(DIRECTORY live/www/ DESTINATION share/adas-cosim/live)
 # `adas-cosim report` runs scripts/report.py (and the scripts it imports) from <bin>/../share/adas-cosim/ first, the
 # source tree second. In the build tree they are symbolic links to scripts/, so an edited script counts at once;
 # `cmake --install` copies them next to the installed binary.
-target_compile_definitions(adas-cosim PRIVATE ADAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(adas-cosim PRIVATE ADAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ADAS_VERSION="${PROJECT_VERSION}")
 set(report_scripts)
 foreach(script report.py plot_results.py task_trace.py drive_metrics.py)
   set(link ${PROJECT_BINARY_DIR}/share/adas-cosim/${script})

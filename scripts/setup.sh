@@ -1,10 +1,13 @@
 #!/usr/bin/env bash
-# Installs the Debian packages the project needs that are missing. Safe to run again: it installs nothing
-# when everything is there. Runs apt-get as root (directly, or through sudo).
+# Installs the Debian packages the project needs that are missing, then fetches libunicorn 2.1 (Debian trixie's
+# binary packages) into the project-local prefix .deps/unicorn (scripts/fetch_unicorn.sh; the system's apt
+# configuration is not touched). Safe to run again: it installs nothing when everything is there. Runs apt-get as
+# root (directly, or through sudo) for the system packages.
 set -euo pipefail
 if [ "${1:-}" = "--help" ] || [ "${1:-}" = "-h" ]; then
   echo "usage: scripts/setup.sh"
-  echo "Installs the Debian packages the project needs that are missing (idempotent)."
+  echo "Installs the Debian packages the project needs that are missing, and libunicorn 2.1 into .deps/unicorn"
+  echo "(scripts/fetch_unicorn.sh; ADAS_UNICORN=system skips that). Idempotent."
   exit 0
 fi
 
@@ -38,14 +41,20 @@ for p in "${packages[@]}"; do
 done
 if [ ${#missing[@]} -eq 0 ]; then
   echo "setup: all ${#packages[@]} Debian packages present"
-  exit 0
+else
+  echo "setup: installing ${missing[*]}"
+  sudo=""
+  if [ "$(id -u)" -ne 0 ]; then
+    command -v sudo >/dev/null || { echo "setup: need root (or sudo) to install: ${missing[*]}" >&2; exit 1; }
+    sudo="sudo"
+  fi
+  export DEBIAN_FRONTEND=noninteractive
+  $sudo apt-get update -q
+  $sudo apt-get install -y -q --no-install-recommends "${missing[@]}"
 fi
-echo "setup: installing ${missing[*]}"
-sudo=""
-if [ "$(id -u)" -ne 0 ]; then
-  command -v sudo >/dev/null || { echo "setup: need root (or sudo) to install: ${missing[*]}" >&2; exit 1; }
-  sudo="sudo"
+
+# libunicorn 2.1 (4x faster guest code than bookworm's 2.0.1). Without it the build uses 2.0.1 and says so.
+if ! bash "$(dirname "$0")/fetch_unicorn.sh"; then
+  echo "setup: warning: libunicorn 2.1 could not be fetched (above); the build falls back to the system's" \
+       "libunicorn 2.0.1, which runs guest code about 4x slower" >&2
 fi
-export DEBIAN_FRONTEND=noninteractive
-$sudo apt-get update -q
-$sudo apt-get install -y -q --no-install-recommends "${missing[@]}"

@@ -1,36 +1,57 @@
 # adas_vp: the SystemC/TLM virtual platform (vECUs around a libunicorn Cortex-A15). vp-run: its command line.
 
 # --- libunicorn -------------------------------------------------------------------------------------------------
-# Debian's libunicorn-dev 2.0.1 by default. A newer build (>= 2.1.2 has fast guest stores) is used when
-# UNICORN_ROOT points to its prefix (include/unicorn/unicorn.h and lib/libunicorn.so), or through PKG_CONFIG_PATH.
-set(UNICORN_ROOT "" CACHE PATH "Prefix of a libunicorn >= 2.0 to use instead of the system one, e.g. /opt/unicorn")
-if(NOT "${UNICORN_ROOT}" STREQUAL "${ADAS_UNICORN_ROOT_USED}")
+# libunicorn 2.1 from the project-local prefix .deps/unicorn by default: scripts/fetch_unicorn.sh (run by
+# scripts/setup.sh) unpacks Debian trixie's binary packages there. bookworm's 2.0.1 takes a slow path on every guest
+# store (docs/vp.md "libunicorn"). Without that prefix the system's libunicorn-dev is used, with a warning.
+# UNICORN_ROOT names another prefix (include/unicorn/unicorn.h, lib/libunicorn.so); UNICORN_ROOT=system forces the
+# system's. Binaries find the prefix's shared library through their RUNPATH.
+set(ADAS_LOCAL_UNICORN "${PROJECT_SOURCE_DIR}/.deps/unicorn")
+set(UNICORN_ROOT "" CACHE STRING "Prefix of the libunicorn >= 2.0 to use; empty: ${ADAS_LOCAL_UNICORN} when there, else the system's; 'system': the system's")
+set(_uc_root "${UNICORN_ROOT}")
+if(_uc_root STREQUAL "" AND EXISTS "${ADAS_LOCAL_UNICORN}/include/unicorn/unicorn.h")
+  set(_uc_root "${ADAS_LOCAL_UNICORN}")
+endif()
+if(_uc_root STREQUAL "system")
+  set(_uc_root "")
+endif()
+if(NOT "${_uc_root}" STREQUAL "${ADAS_UNICORN_ROOT_USED}")
   # Another prefix than last time: search again instead of keeping the cached result.
   unset(ADAS_UNICORN_INCLUDE_DIR CACHE)
   unset(ADAS_UNICORN_LIBRARY CACHE)
-  set(ADAS_UNICORN_ROOT_USED "${UNICORN_ROOT}" CACHE INTERNAL "UNICORN_ROOT of the cached libunicorn search")
+  set(ADAS_UNICORN_ROOT_USED "${_uc_root}" CACHE INTERNAL "the prefix of the cached libunicorn search")
 endif()
-if(UNICORN_ROOT)
-  find_path(ADAS_UNICORN_INCLUDE_DIR unicorn/unicorn.h PATHS ${UNICORN_ROOT}/include NO_DEFAULT_PATH)
+if(_uc_root)
+  find_path(ADAS_UNICORN_INCLUDE_DIR unicorn/unicorn.h PATHS ${_uc_root}/include NO_DEFAULT_PATH)
   find_library(ADAS_UNICORN_LIBRARY NAMES unicorn
-               PATHS ${UNICORN_ROOT}/lib ${UNICORN_ROOT}/lib64 ${UNICORN_ROOT}/lib/${CMAKE_LIBRARY_ARCHITECTURE} ${UNICORN_ROOT}/build
+               PATHS ${_uc_root}/lib ${_uc_root}/lib64 ${_uc_root}/lib/${CMAKE_LIBRARY_ARCHITECTURE} ${_uc_root}/build
                NO_DEFAULT_PATH)
   if(NOT ADAS_UNICORN_INCLUDE_DIR OR NOT ADAS_UNICORN_LIBRARY)
-    message(FATAL_ERROR "UNICORN_ROOT=${UNICORN_ROOT}: need include/unicorn/unicorn.h and lib/libunicorn.so there")
+    message(FATAL_ERROR "libunicorn prefix ${_uc_root}: need include/unicorn/unicorn.h and lib/libunicorn.so there")
   endif()
 else()
   pkg_check_modules(PC_UNICORN QUIET unicorn>=2.0)
   find_path(ADAS_UNICORN_INCLUDE_DIR unicorn/unicorn.h HINTS ${PC_UNICORN_INCLUDE_DIRS})
   find_library(ADAS_UNICORN_LIBRARY NAMES unicorn HINTS ${PC_UNICORN_LIBRARY_DIRS})
   if(NOT ADAS_UNICORN_INCLUDE_DIR OR NOT ADAS_UNICORN_LIBRARY)
-    message(FATAL_ERROR "libunicorn >= 2.0 not found: install libunicorn-dev (scripts/setup.sh) or set -DUNICORN_ROOT=PREFIX")
+    message(FATAL_ERROR "libunicorn >= 2.0 not found: run scripts/setup.sh (installs libunicorn-dev, fetches 2.1 into .deps/unicorn) or set -DUNICORN_ROOT=PREFIX")
   endif()
 endif()
 file(STRINGS ${ADAS_UNICORN_INCLUDE_DIR}/unicorn/unicorn.h _uc_version REGEX "#define UC_API_(MAJOR|MINOR|PATCH) ")
 string(REGEX REPLACE ".*MAJOR ([0-9]+).*MINOR ([0-9]+).*PATCH ([0-9]+).*" "\\1.\\2.\\3" ADAS_UNICORN_VERSION "${_uc_version}")
 message(STATUS "vp: libunicorn ${ADAS_UNICORN_VERSION}: ${ADAS_UNICORN_LIBRARY}")
+if(ADAS_UNICORN_VERSION VERSION_LESS 2.1 AND NOT UNICORN_ROOT STREQUAL "system")
+  message(WARNING "vp: using libunicorn ${ADAS_UNICORN_VERSION} (${ADAS_UNICORN_LIBRARY}): guest stores run about "
+                  "30x slower than with 2.1 and every vECU reserves 1 GiB of address space. Run "
+                  "scripts/fetch_unicorn.sh to put 2.1 into ${ADAS_LOCAL_UNICORN}, then configure again "
+                  "(-DUNICORN_ROOT=system silences this).")
+endif()
 if(ADAS_UNICORN_VERSION VERSION_LESS 2.0)
   message(FATAL_ERROR "vp: libunicorn ${ADAS_UNICORN_VERSION} is too old (need >= 2.0 for uc_ctl and the Cortex-A15 model)")
+endif()
+# adas-cosim --version names the libunicorn its tools were built with (fmi_master is configured before vp).
+if(TARGET adas-cosim)
+  target_compile_definitions(adas-cosim PRIVATE "ADAS_UNICORN_BUILD=\"${ADAS_UNICORN_VERSION}, ${ADAS_UNICORN_LIBRARY}\"")
 endif()
 add_library(adas_unicorn INTERFACE)
 target_include_directories(adas_unicorn SYSTEM INTERFACE ${ADAS_UNICORN_INCLUDE_DIR})

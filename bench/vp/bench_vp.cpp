@@ -160,6 +160,7 @@ int main(int argc, char** argv)
     const double load0 = load_average();
     json doc;
     doc["benchmark"] = "vp";
+    doc["libunicorn"] = {{"version", adas::vp::libunicorn_version()}, {"library", adas::vp::libunicorn_library()}};
     doc["host_cores"] = std::thread::hardware_concurrency();
     doc["load_average_at_start"] = load0;
     doc["repeat"] = repeat;

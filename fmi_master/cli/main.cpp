@@ -31,6 +31,10 @@
 
 namespace fs = std::filesystem;
 
+#ifndef ADAS_UNICORN_BUILD
+#define ADAS_UNICORN_BUILD "none (built without the virtual platform)"
+#endif
+
 namespace {
 
 std::atomic<bool> g_cancel{false};
@@ -214,6 +218,8 @@ int main(int argc, char** argv)
     std::signal(SIGXFSZ, SIG_IGN);
     CLI::App app{"adas-cosim — FMI 2.0 co-simulation master for virtual ADAS prototyping"};
     app.require_subcommand(1);
+    app.set_version_flag("--version", std::string("adas-cosim " ADAS_VERSION "\nlibunicorn (vp-run, adas-vp-tool): ") +
+                                          ADAS_UNICORN_BUILD);
 
     run_args ra;
     auto* run = app.add_subcommand("run", "Run an SSP system (.ssd) and write results.csv and summary.json");

@@ -37,7 +37,7 @@ TEST(PlatformConfig, ParsesAFullFile)
      "uart": {"file": "lka.log", "console": true, "prefix": "[lka] "}, "trace_file": "lka.trace.csv",
      "trace_names": "../build/lka-names.json",
      "gdb_port": 1234, "gdb_wait": false, "on_fault": "guest", "vfp_at_reset": false, "timclk_hz": 2000000,
-     "rom": {"base": "0x08000000", "size": "64KiB"}},
+     "rom": {"base": "0x08000000", "size": "64KiB"}, "translation_buffer": "48MiB"},
     {"firmware": "/abs/atc.elf", "uart": "atc.log"}
   ]
 })",
@@ -66,6 +66,7 @@ TEST(PlatformConfig, ParsesAFullFile)
     ASSERT_TRUE(a.rom);
     EXPECT_EQ(a.rom->base, 0x0800'0000u);
     EXPECT_EQ(a.rom->size, 64u << 10);
+    EXPECT_EQ(a.cpu.translation_buffer, 48u << 20);
     const auto& b = c.vecus[1];
     EXPECT_EQ(b.name, "ecu1") << "default name: ecu<index>";
     EXPECT_EQ(b.firmware, "/abs/atc.elf");
@@ -73,6 +74,7 @@ TEST(PlatformConfig, ParsesAFullFile)
     EXPECT_FALSE(b.uart.console);
     EXPECT_EQ(b.cpu.clock_hz, 100'000'000u);
     EXPECT_EQ(b.ram_size, 16u << 20);
+    EXPECT_EQ(b.cpu.translation_buffer, 0u) << "0: sized to the firmware when it is loaded";
 }
 
 TEST(PlatformConfig, DefaultsOfAMinimalFile)
@@ -107,6 +109,10 @@ TEST(PlatformConfig, ErrorsNameFileLineAndPath)
               std::string::npos);
     EXPECT_NE(error_of(R"({"vecus": [{"firmware": "a", "ram_size": "5000"}]})").find("multiple of 4 KiB"), std::string::npos);
     EXPECT_NE(error_of(R"({"vecus": [{"firmware": "a", "ram_size": "lots"}]})").find("invalid size 'lots'"), std::string::npos);
+    EXPECT_NE(error_of(R"({"vecus": [{"firmware": "a", "translation_buffer": "64KiB"}]})")
+                  .find("vecus[0].translation_buffer: must be between 1 MiB and 2 GiB"),
+              std::string::npos)
+        << error_of(R"({"vecus": [{"firmware": "a", "translation_buffer": "64KiB"}]})");
     EXPECT_NE(error_of(R"({"vecus": [{"firmware": "a"}, {"firmware": "b", "name": "ecu0"}]})").find("vECU name 'ecu0' is used twice"),
               std::string::npos);
     EXPECT_NE(error_of(R"({"vecus": [{"firmware": "a", "gdb_port": 5}, {"firmware": "b", "gdb_port": 5}]})").find("port 5 is used twice"),

@@ -17,6 +17,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "adas/vp/cpu.h"
 #include "adas/vp/elf_loader.h"
 #include "support/process.h"
 #include "support/test_system.h"
@@ -226,17 +227,30 @@ TEST_F(VpFaults, AFileSizeLimitIsAWriteErrorNotSigxfsz)
 
 TEST_F(VpFaults, AnAddressSpaceLimitTooLowForTheCpuNamesMemory)
 {
-    // libunicorn 2.0.1 needs about 1.1 GB per vECU; under ulimit -v 1000000 it used to print "Could not allocate
-    // dynamic translator buffer" and exit, nothing saying that memory was the cause.
-    const auto r = run_command("sh -c 'ulimit -v 1000000; exec " + vp_run() + " -q --time 10ms " + fw("hello") + "'");
+    // libunicorn used to print "Could not allocate dynamic translator buffer" and exit when it could not reserve its
+    // translation buffer, nothing saying that memory was the cause. 2.0.1 reserves 1 GiB whatever it is told;
+    // >= 2.1 takes the size the platform asks for ("translation_buffer", default: sized to the firmware).
+    adas::vp::test::temp_dir d;
+    const bool sized = adas::vp::libunicorn_sizes_translation_buffer();
+    std::ofstream(d / "big.json") << R"({"vecus": [{"firmware": ")" << fw("hello") << R"(", "translation_buffer": "1GiB"}]})";
+    const auto r = run_command("sh -c 'ulimit -v 900000; exec " + vp_run() + " -q --time 10ms " +
+                               (sized ? (d / "big.json").string() : fw("hello")) + "'");
     EXPECT_EQ(r.exit_code, 1) << r.output;
-    EXPECT_NE(r.output.find("ecu0: cannot reserve libunicorn's 1 GiB translation buffer"), std::string::npos) << r.output;
-    EXPECT_NE(r.output.find("out of memory (its address-space limit, ulimit -v, is 1000000 KiB)"), std::string::npos)
+    EXPECT_NE(r.output.find("ecu0: cannot reserve libunicorn's 1024 MiB translation buffer"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("out of memory (its address-space limit, ulimit -v, is 900000 KiB)"), std::string::npos)
         << r.output;
+    EXPECT_NE(r.output.find("libunicorn " + adas::vp::libunicorn_version()), std::string::npos) << r.output;
     EXPECT_EQ(r.output.find("Could not allocate dynamic translator buffer"), std::string::npos) << r.output;
-    // With room for one vECU it runs.
-    const auto ok = run_command("sh -c 'ulimit -v 1400000; exec " + vp_run() + " -q --time 10ms " + fw("hello") + "'");
+    // With room for one vECU it runs: with libunicorn >= 2.1, in a tenth of 2.0.1's 1.4 GB.
+    const auto ok = run_command("sh -c 'ulimit -v " + std::string(sized ? "140000" : "1400000") + "; exec " + vp_run() +
+                                " -q --time 10ms --stats-json " + (d / "s.json").string() + " " + fw("hello") + "'");
     EXPECT_EQ(ok.exit_code, 0) << ok.output;
+    std::ifstream in(d / "s.json");
+    const auto stats = nlohmann::json::parse(in);
+    EXPECT_EQ(stats["libunicorn"]["version"], adas::vp::libunicorn_version());
+    EXPECT_EQ(stats["vecus"][0]["translation_buffer_bytes"].get<std::uint64_t>(),
+              sized ? std::uint64_t{8} << 20 : std::uint64_t{1} << 30)
+        << "hello.elf's few KiB of code get the smallest buffer, 8 MiB";
 }
 
 TEST_F(VpFaults, ACanTraceThatCannotBeWrittenStopsTheCoSimulationWithCompleteRows)

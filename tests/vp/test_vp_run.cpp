@@ -2,11 +2,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 
+#include "adas/vp/cpu.h"
 #include "support/process.h"
 #include "vp_test_support.h"
 
@@ -24,6 +26,23 @@ TEST(VpRun, HelpDescribesTheOptions)
     EXPECT_EQ(r.exit_code, 0);
     for (const char* opt : {"--time", "--quantum", "--threads", "--gdb", "--strategy", "--stats-json", "--can-trace"})
         EXPECT_NE(r.output.find(opt), std::string::npos) << opt << "\n" << r.output;
+}
+
+TEST(VpRun, VersionNamesTheLibunicornInUse)
+{
+    const auto r = adas::test::run_command(vp_run() + " --version");
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    const std::string version = adas::vp::libunicorn_version();
+    EXPECT_NE(r.output.find("vp-run: libunicorn " + version + " ("), std::string::npos) << r.output;
+    // The build takes the project-local prefix of scripts/fetch_unicorn.sh when it is there, and the binary finds
+    // that library through its RUNPATH (no LD_LIBRARY_PATH here).
+    if (std::filesystem::exists(std::filesystem::path(ADAS_SOURCE_DIR) / ".deps/unicorn/include/unicorn/unicorn.h")) {
+        EXPECT_NE(r.output.find(".deps/unicorn/lib/libunicorn.so"), std::string::npos) << r.output;
+        EXPECT_TRUE(adas::vp::libunicorn_sizes_translation_buffer()) << version;
+    }
+    const auto cosim = adas::test::run_command(std::string(ADAS_TEST_BIN_DIR) + "/adas-cosim --version");
+    EXPECT_EQ(cosim.exit_code, 0) << cosim.output;
+    EXPECT_NE(cosim.output.find("libunicorn (vp-run, adas-vp-tool): " + version), std::string::npos) << cosim.output;
 }
 
 TEST(VpRun, ExitCodeIsTheFirmwares)

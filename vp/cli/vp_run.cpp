@@ -73,6 +73,9 @@ int main(int argc, char** argv)
     app.add_option("--can-trace", can_trace, "Write the first CAN bus's frames to this file in candump log format "
                                              "(overrides its \"trace\" in the platform file)");
     app.add_flag("-q,--quiet", quiet, "No statistics on stderr");
+    app.set_version_flag("--version", [] {
+        return "vp-run: libunicorn " + adas::vp::libunicorn_version() + " (" + adas::vp::libunicorn_library() + ")";
+    });
     CLI11_PARSE(app, argc, argv);
     if (::isatty(STDOUT_FILENO)) std::setvbuf(stdout, nullptr, _IOLBF, 0); // UART lines as they come
 
@@ -128,6 +131,7 @@ int main(int argc, char** argv)
         js["strategy"] = p.strategy().name();
         js["threads"] = p.strategy().threads();
         js["quanta"] = p.quanta();
+        js["libunicorn"] = {{"version", vp::libunicorn_version()}, {"library", vp::libunicorn_library()}};
         js["vecus"] = nlohmann::json::array();
         const double wall = std::max(p.wall_seconds(), 1e-9);
         if (!quiet)
@@ -162,6 +166,7 @@ int main(int argc, char** argv)
             jv["mips_busy"] = s.host_seconds > 0 ? static_cast<double>(s.instructions) / s.host_seconds / 1e6 : 0.0;
             jv["real_time_factor"] = rtf;
             jv["interrupts"] = s.interrupts;
+            jv["translation_buffer_bytes"] = v->core().translation_buffer();
             jv["mmio_accesses"] = s.mmio_accesses;
             if (v->state() == vp::vecu_state::faulted) jv["fault"] = v->fault_message();
             js["vecus"].push_back(jv);

@@ -1,5 +1,6 @@
 #include "adas/vp/cpu.h"
 
+#include <dlfcn.h>
 #include <sys/mman.h>
 #include <unicorn/unicorn.h>
 
@@ -43,24 +44,32 @@ std::string hex(std::uint64_t v)
     return buf;
 }
 
-/// libunicorn 2.0.1 reserves a 1 GiB translation buffer when it first needs the CPU and, if that fails (under an
+// libunicorn 2.1 has UC_CTL_TCG_BUFFER_SIZE; 2.0.1 always reserves a 1 GiB buffer.
+#if UC_API_MAJOR > 2 || (UC_API_MAJOR == 2 && UC_API_MINOR >= 1)
+#define ADAS_UC_TCG_BUFFER_SIZE 1
+#endif
+constexpr std::uint64_t fixed_translation_buffer = std::uint64_t{1} << 30; // 2.0.1's, not sizable
+constexpr std::uint64_t default_translation_buffer = std::uint64_t{32} << 20;
+
+std::string mib_text(std::uint64_t bytes) { return std::to_string(bytes >> 20) + " MiB"; }
+
+/// libunicorn reserves its translation buffer when it first needs the CPU and, if that fails (under an
 /// address-space limit, ulimit -v), prints "Could not allocate dynamic translator buffer" and exits the process.
 /// Reserving the same span first (no memory is committed) turns that into an error that says why.
-constexpr std::size_t translation_buffer_bytes = std::size_t{1} << 30;
-
-void reserve_translation_buffer_or_throw(const std::string& vecu)
+void reserve_translation_buffer_or_throw(const std::string& vecu, std::uint64_t bytes)
 {
-    void* p = ::mmap(nullptr, translation_buffer_bytes, PROT_NONE, MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE, -1, 0);
+    void* p = ::mmap(nullptr, bytes, PROT_NONE, MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE, -1, 0);
     if (p != MAP_FAILED) {
-        ::munmap(p, translation_buffer_bytes);
+        ::munmap(p, bytes);
         return;
     }
     const int err = errno;
     try {
-        throw_system_error(vecu + ": cannot reserve libunicorn's 1 GiB translation buffer", err);
+        throw_system_error(vecu + ": cannot reserve libunicorn's " + mib_text(bytes) + " translation buffer", err);
     } catch (const resource_error& e) {
-        throw resource_error(std::string(e.what()) + "; each vECU needs about 1.1 GB of address space with "
-                             "libunicorn 2.0.1 (docs/vp.md \"Memory the host needs\")");
+        throw resource_error(std::string(e.what()) + "; each vECU needs its RAM, the translation buffer and about " +
+                             "30 MB more of address space with libunicorn " + libunicorn_version() +
+                             " (docs/vp.md \"Memory the host needs\")");
     }
 }
 
@@ -156,12 +165,46 @@ std::string guest_fault::message(const std::string& vecu) const
     return m;
 }
 
+std::string libunicorn_version()
+{
+    const unsigned v = uc_version(nullptr, nullptr);
+    return std::to_string(v >> 24) + "." + std::to_string((v >> 16) & 0xFF) + "." + std::to_string((v >> 8) & 0xFF);
+}
+
+std::string libunicorn_library()
+{
+    Dl_info info{};
+    if (::dladdr(reinterpret_cast<void*>(&uc_version), &info) && info.dli_fname) return info.dli_fname;
+    return "";
+}
+
+bool libunicorn_sizes_translation_buffer()
+{
+#ifdef ADAS_UC_TCG_BUFFER_SIZE
+    return uc_version(nullptr, nullptr) >= UC_MAKE_VERSION(2, 1);
+#else
+    return false;
+#endif
+}
+
+std::uint64_t translation_buffer_bytes(const cpu_config& config)
+{
+    if (!libunicorn_sizes_translation_buffer()) return fixed_translation_buffer;
+    return config.translation_buffer ? config.translation_buffer : default_translation_buffer;
+}
+
 cpu::cpu(sc_core::sc_module_name name, vecu_context& ctx, const cpu_config& config)
     : sc_core::sc_module(name), bus("bus"), ctx_(ctx), config_(config), keeper_(config.clock_hz),
       block_cache_(block_cache_size)
 {
-    reserve_translation_buffer_or_throw(ctx_.name());
+    const std::uint64_t tb_bytes = translation_buffer_bytes(config_);
+    translation_buffer_ = tb_bytes;
+    reserve_translation_buffer_or_throw(ctx_.name(), tb_bytes);
     check(uc_open(UC_ARCH_ARM, UC_MODE_ARM, &uc_), "uc_open");
+#ifdef ADAS_UC_TCG_BUFFER_SIZE
+    if (libunicorn_sizes_translation_buffer())
+        check(uc_ctl_set_tcg_buffer_size(uc_, static_cast<std::uint32_t>(tb_bytes)), "sizing the translation buffer");
+#endif
     check(uc_ctl_set_cpu_model(uc_, UC_CPU_ARM_CORTEX_A15), "selecting the Cortex-A15 model");
     uc_hook h;
     check(uc_hook_add(uc_, &h, UC_HOOK_BLOCK, reinterpret_cast<void*>(&cpu_hooks::block), this, 1, 0), "block hook");

@@ -180,7 +180,7 @@ vecu_config parse_vecu(const reader& r, const json& j, const std::string& ptr, u
     if (!j.is_object()) r.fail(ptr, "expected an object describing a vECU");
     r.only_keys(j, ptr,
                 {"name", "firmware", "clock_hz", "ram_size", "rom", "timclk_hz", "uart", "trace_file", "trace_names",
-                 "gdb_port", "gdb_wait", "on_fault", "vfp_at_reset", "can_bus"});
+                 "gdb_port", "gdb_wait", "on_fault", "vfp_at_reset", "can_bus", "translation_buffer"});
     vecu_config v;
     v.name = j.contains("name") ? r.string(j["name"], ptr + "/name") : "ecu" + std::to_string(index);
     if (v.name.empty() || !std::all_of(v.name.begin(), v.name.end(), [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; }))
@@ -193,6 +193,11 @@ vecu_config parse_vecu(const reader& r, const json& j, const std::string& ptr, u
         v.ram_size = r.size(j["ram_size"], ptr + "/ram_size");
         if (v.ram_size == 0 || v.ram_size % 4096 || v.ram_size > (256u << 20))
             r.fail(ptr + "/ram_size", "must be a multiple of 4 KiB between 4 KiB and 256 MiB");
+    }
+    if (j.contains("translation_buffer")) {
+        v.cpu.translation_buffer = r.size(j["translation_buffer"], ptr + "/translation_buffer");
+        if (v.cpu.translation_buffer < (1u << 20) || v.cpu.translation_buffer > (std::uint64_t{2} << 30))
+            r.fail(ptr + "/translation_buffer", "must be between 1 MiB and 2 GiB (libunicorn's translation buffer)");
     }
     if (j.contains("rom")) {
         const auto& rom = j["rom"];

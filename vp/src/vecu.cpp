@@ -28,6 +28,20 @@ std::string mib(std::uint64_t bytes)
     std::snprintf(buf, sizeof buf, "%.4g MiB", static_cast<double>(bytes) / (1 << 20));
     return buf;
 }
+
+cpu_config sized_for(cpu_config config, const std::optional<elf_image>& firmware)
+{
+    if (config.translation_buffer != 0 || !firmware) return config;
+    // 64 bytes of buffer per byte of executable segments, in whole MiB, 8 to 256 MiB: room for the translations
+    // of all the code (docs/vp.md "Memory the host needs"), so a full buffer (every translation dropped) is rare.
+    std::uint64_t code = 0;
+    for (const auto& s : firmware->segments)
+        if (s.flags & 1u) code += s.mem_size;
+    constexpr std::uint64_t one_mib = 1u << 20;
+    config.translation_buffer = std::clamp((code * 64 + one_mib - 1) / one_mib * one_mib, 8 * one_mib, 256 * one_mib);
+    return config;
+}
+
 } // namespace
 
 std::filesystem::path trace_names_beside(const std::filesystem::path& trace_file)
@@ -47,7 +61,9 @@ vecu::vecu(sc_core::sc_module_name name, const vecu_config& config)
       uart0_("uart0", ctx_),
       sysctrl_("sysctrl", ctx_, quantum_keeper(config.cpu.clock_hz), static_cast<std::uint32_t>(config.ram_size),
                [this](std::uint32_t code) { on_exit(code); }),
-      can0_("can0", ctx_), cpu_("cpu", ctx_, config.cpu)
+      can0_("can0", ctx_),
+      image_(config.firmware.empty() ? std::optional<elf_image>() : std::optional<elf_image>(load_elf(config.firmware))),
+      cpu_("cpu", ctx_, sized_for(config.cpu, image_))
 {
     if (config.ram_size > mm::sysctrl_base)
         throw error(ctx_.name() + ": RAM of " + mib(config.ram_size) + " would overlap the peripherals at " + hex(mm::sysctrl_base));
@@ -102,7 +118,7 @@ vecu::vecu(sc_core::sc_module_name name, const vecu_config& config)
     }
     // Loading needs no bus: the image goes straight into host memory, and the CPU maps that memory at the end
     // of elaboration.
-    if (!config.firmware.empty()) load_firmware();
+    if (image_) load(*image_);
 }
 
 vecu::~vecu() = default;

@@ -442,6 +442,7 @@ private:
         js["strategy"] = platform_->strategy().name();
         js["threads"] = platform_->strategy().threads();
         js["quanta"] = platform_->quanta();
+        js["libunicorn"] = {{"version", vp::libunicorn_version()}, {"library", vp::libunicorn_library()}};
         js["vecus"] = json::array();
         const double wall = std::max(platform_->wall_seconds(), 1e-9);
         for (auto* v : platform_->vecus()) {
@@ -455,6 +456,7 @@ private:
             jv["idle_share"] = s.cycles ? static_cast<double>(s.idle_cycles) / static_cast<double>(s.cycles) : 0.0;
             jv["mips"] = static_cast<double>(s.instructions) / wall / 1e6;
             jv["interrupts"] = s.interrupts;
+            jv["translation_buffer_bytes"] = v->core().translation_buffer();
             if (v->state() == vp::vecu_state::faulted) jv["fault"] = v->fault_message();
             js["vecus"].push_back(jv);
         }

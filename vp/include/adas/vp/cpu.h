@@ -46,7 +46,19 @@ struct cpu_config {
     std::uint64_t clock_hz = 100'000'000;     ///< 1 instruction = 1 cycle at this clock
     fault_policy on_fault = fault_policy::stop; ///< what a guest fault does
     bool vfp_at_reset = true;                 ///< FPEXC.EN set at reset (as a boot ROM would), so VFP/NEON work
+    /// Bytes of libunicorn's translation buffer (the host code it generates); 0: the default, 32 MiB. libunicorn
+    /// >= 2.1 takes the size (when full, it drops every translation and goes on); 2.0.1 always reserves 1 GiB.
+    std::uint64_t translation_buffer = 0;
 };
+
+/// The libunicorn in use at run time, e.g. "2.1.1" (uc_version), and the file it was loaded from.
+std::string libunicorn_version();
+std::string libunicorn_library();
+/// True when the libunicorn in use sizes its translation buffer as asked (>= 2.1).
+bool libunicorn_sizes_translation_buffer();
+/// The translation buffer a CPU with `config` asks for: its translation_buffer, or the default; what
+/// libunicorn 2.0.1 takes regardless (1 GiB) when it cannot be sized.
+std::uint64_t translation_buffer_bytes(const cpu_config& config);
 
 /// A fault of the guest, as the CPU saw it.
 struct guest_fault {
@@ -92,6 +104,8 @@ public:
     /// Binds `bus` to `bus_map` and, at the end of elaboration, maps its regions into the CPU: memories through
     /// DMI (no callback per access), the rest as MMIO.
     void connect(router& bus_map);
+    /// Bytes of libunicorn's translation buffer this CPU reserved.
+    std::uint64_t translation_buffer() const { return translation_buffer_; }
     /// Architectural reset (SVC mode, IRQ/FIQ masked) with the PC at `entry` (bit 0 set = Thumb).
     void reset(std::uint32_t entry);
 
@@ -211,6 +225,7 @@ private:
 
     vecu_context& ctx_;
     cpu_config config_;
+    std::uint64_t translation_buffer_ = 0;
     quantum_keeper keeper_;
     uc_struct* uc_ = nullptr;
     router* router_ = nullptr;

@@ -162,9 +162,9 @@ private:
     uart_pl011 uart0_;
     sysctrl sysctrl_;
     can_controller can0_;
+    std::optional<elf_image> image_; ///< the firmware, read before the CPU is made (it sizes its translation buffer)
     cpu cpu_;
     std::unique_ptr<gdb_server> gdb_;
-    std::optional<elf_image> image_;
 
     vecu_state state_ = vecu_state::running;
     std::uint32_t exit_code_ = 0;
