@@ -28,14 +28,14 @@ target_link_libraries(adas_master PUBLIC adas_fmi adas_ssp Threads::Threads PRIV
 add_library(adas_live STATIC src/allowed_hosts.cpp src/live_server.cpp src/live_view.cpp src/road_map.cpp)
 target_link_libraries(adas_live PUBLIC adas_master civetweb::civetweb PRIVATE pugixml::pugixml nlohmann_json::nlohmann_json)
 
-add_executable(adas-cosim cli/main.cpp cli/sweep.cpp cli/child_process.cpp cli/report.cpp cli/live.cpp cli/temp_root.cpp
-  cli/scenario.cpp)
+add_executable(adas-cosim cli/main.cpp cli/sweep.cpp cli/child_process.cpp cli/job_runner.cpp cli/report.cpp cli/live.cpp
+  cli/temp_root.cpp cli/scenario.cpp cli/test_command.cpp)
 # adas_road_network and adas_sumo_config read .net.xml and .sumocfg files without ODE or SUMO (the scenario command).
 target_link_libraries(adas-cosim PRIVATE adas_master adas_live adas_road_network adas_sumo_config CLI11::CLI11
   nlohmann_json::nlohmann_json pugixml::pugixml)
 target_compile_definitions(adas-cosim PRIVATE ADAS_SUMO_NETS_DIR="${PROJECT_BINARY_DIR}/sumo_nets"
   ADAS_SCENARIO_TEMPLATE_DIR="${PROJECT_SOURCE_DIR}/scenarios" ADAS_SC_DIR="${PROJECT_SOURCE_DIR}/ecu_apps/sc"
-  ADAS_DEFAULT_FMU_DIR="${ADAS_FMU_DIR}")
+  ADAS_DEFAULT_FMU_DIR="${ADAS_FMU_DIR}" ADAS_CATALOGUE_DIR="${PROJECT_SOURCE_DIR}/scenarios/catalogue")
 # The live view's page: build/share/adas-cosim/live links to fmi_master/live/www (an edited page counts at once).
 set(live_link ${PROJECT_BINARY_DIR}/share/adas-cosim/live)
 add_custom_command(OUTPUT ${live_link}
@@ -50,7 +50,7 @@ install(DIRECTORY live/www/ DESTINATION share/adas-cosim/live)
 # `cmake --install` copies them next to the installed binary.
 target_compile_definitions(adas-cosim PRIVATE ADAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ADAS_VERSION="${PROJECT_VERSION}")
 set(report_scripts)
-foreach(script report.py plot_results.py task_trace.py drive_metrics.py)
+foreach(script report.py plot_results.py task_trace.py drive_metrics.py adas_metrics.py verdict_plots.py)
   set(link ${PROJECT_BINARY_DIR}/share/adas-cosim/${script})
   add_custom_command(OUTPUT ${link}
     COMMAND ${CMAKE_COMMAND} -E make_directory ${PROJECT_BINARY_DIR}/share/adas-cosim

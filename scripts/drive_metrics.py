@@ -55,8 +55,15 @@ import pathlib
 import re
 import sys
 
+import adas_metrics
+
 RED = 3
 JUMP = 2.0  # [m] tls_dist growing by more than this is the next light, not the same one
+
+
+def read_header(path):
+    with open(path, newline="") as f:
+        return next(csv.reader(f), [])
 
 
 def read_columns(path, wanted):
@@ -253,7 +260,7 @@ def as_int(v):
 
 
 def metrics(results_dir, traffic="traffic", vehicle="vehicle", gap_threshold=2.0, half_width=0.9,
-            stop_line_window=5.0, route_end_window=20.0, driver="driver", route_complete_margin=30.0):
+            stop_line_window=5.0, route_end_window=20.0, driver="driver", route_complete_margin=30.0, reference=None):
     """The report of one results directory as a dict (what metrics.json holds)."""
     results_dir = pathlib.Path(results_dir)
     csv_path = results_dir / "results.csv"
@@ -263,7 +270,11 @@ def metrics(results_dir, traffic="traffic", vehicle="vehicle", gap_threshold=2.0
     names = ["time", T + "leader_gap", T + "tls_state", T + "tls_dist", T + "vehicles", T + "collisions",
              T + "teleports", T + "mean_speed", T + "ego_collisions", T + "route_left", V + "lane_d_left",
              V + "lane_d_right", V + "speed", V + "x", V + "y", V + "on_road", D + "route_length",
-             D + "route_progress", D + "route_done", D + "turns_done", D + "path_offset", D + "lane_changing"]
+             D + "route_progress", D + "route_done", D + "turns_done", D + "path_offset", D + "lane_changing",
+             V + "accel_lat", V + "lane_index", V + "gear", V + "engine_rpm", V + "clutch_released", D + "steer_driver"]
+    header = read_header(csv_path)
+    adas_columns = {k: next((h for h in header if h.endswith("." + k)), None) for k in ("steer_adas", "adas_steer_active")}
+    names += [h for h in adas_columns.values() if h]
     c = read_columns(csv_path, names)
     time = c["time"]
     dt = durations(time)
@@ -317,6 +328,34 @@ def metrics(results_dir, traffic="traffic", vehicle="vehicle", gap_threshold=2.0
             weight = sum(n[i] * dt[i] for i in started)
             tr["mean_speed_m_s"] = sum(v[i] * n[i] * dt[i] for i in started) / weight if weight > 0 else None
     out["traffic"] = tr
+
+    if V + "lane_d_left" in c and V + "lane_d_right" in c and V + "speed" in c:
+        lane = adas_metrics.lane_metrics(c[V + "lane_d_left"], c[V + "lane_d_right"], c[V + "speed"], time, dt,
+                                         half_width)
+        if V + "lane_index" in c:
+            lane.update(adas_metrics.lane_index_metrics(c[V + "lane_index"]))
+        if V + "accel_lat" in c:
+            lane.update(adas_metrics.jerk_metrics(c[V + "accel_lat"], c[V + "speed"], time))
+        lane.update(adas_metrics.steering_metrics(c.get(adas_columns["steer_adas"]), c.get(adas_columns["adas_steer_active"]),
+                                                  c.get(D + "steer_driver"), dt))
+        out["lane"] = lane
+    if V + "gear" in c:
+        out["transmission"] = adas_metrics.transmission_metrics(c[V + "gear"], c.get(V + "engine_rpm"),
+                                                                c.get(V + "clutch_released"), c.get(V + "speed"), time)
+    if T + "leader_gap" in c and V + "speed" in c:
+        ego.update(adas_metrics.time_gap_metrics(c[T + "leader_gap"], c[V + "speed"], time))
+    firmware = adas_metrics.firmware_metrics(results_dir)
+    if firmware is not None:
+        out["firmware"] = firmware
+    if reference is not None:
+        ref_csv = pathlib.Path(reference) / "results.csv"
+        if not ref_csv.exists():
+            raise SystemExit(f"{ref_csv}: not found (--reference names the run to compare with)")
+        compared = ["vehicle.lane_d_left", "vehicle.lane_d_right", "vehicle.speed", "vehicle.gear", "vehicle.lane_index"]
+        run_cols = read_columns(csv_path, ["time"] + compared)
+        ref_cols = read_columns(ref_csv, ["time"] + compared)
+        out["compare"] = adas_metrics.compare_metrics(run_cols, ref_cols, half_width)
+        out["compare"]["reference"] = str(reference)
 
     summary_path = results_dir / "summary.json"
     if summary_path.exists():
@@ -442,6 +481,39 @@ CHECKS = {
     "distance": (("ego", "distance_m"), "number"),
     "teleports": (("traffic", "teleports"), "number"),
 }
+CHECKS.update({
+    # lane keeping (docs/testing.md "Metrics")
+    "max_lane_offset": (("lane", "max_abs_offset_m"), "number"),
+    "rms_lane_offset": (("lane", "rms_offset_m"), "number"),
+    "min_ttlc": (("lane", "min_ttlc_s"), "number"),
+    "max_lateral_jerk": (("lane", "max_abs_lateral_jerk_m_s3"), "number"),
+    "max_lateral_accel": (("lane", "max_abs_lateral_accel_m_s2"), "number"),
+    "lka_max_steer": (("lane", "lka_max_abs_steer_rad"), "number"),
+    "lane_index_changes": (("lane", "lane_index_changes"), "number"),
+    "max_lane_index": (("lane", "max_lane_index"), "number"),
+    "lka_steering_fraction": (("lane", "lka_steering_fraction"), "number"),
+    "lka_active_fraction": (("lane", "lka_active_fraction"), "number"),
+    "driver_max_steer": (("lane", "driver_max_abs_steer_rad"), "number"),
+    # transmission
+    "max_gear": (("transmission", "max_gear"), "number"),
+    "min_gear_after_max": (("transmission", "min_gear_after_max"), "number"),
+    "upshifts": (("transmission", "upshifts"), "number"),
+    "downshifts": (("transmission", "downshifts"), "number"),
+    "shifts": (("transmission", "shifts"), "number"),
+    "max_engine_rpm": (("transmission", "max_engine_rpm"), "number"),
+    "min_engine_rpm": (("transmission", "min_engine_rpm_clutch_closed"), "number"),
+    # the leader
+    "min_time_gap": (("ego", "min_time_gap_s"), "number"),
+    "max_speed": (("ego", "max_speed_m_s"), "number"),
+    # firmware (SCA-SCD)
+    "deadline_misses": (("firmware", "deadline_misses"), "number"),
+    "task_jobs": (("firmware", "jobs"), "number"),
+    "can_load": (("firmware", "can_load_max"), "number"),
+    # against the reference run (--reference: model in the loop)
+    "lane_offset_diff": (("compare", "max_lane_offset_diff_m"), "number"),
+    "gear_mismatch_s": (("compare", "gear_mismatch_s"), "number"),
+    "speed_diff": (("compare", "max_speed_diff_m_s"), "number"),
+})
 for _band, _, _ in SPEED_BANDS:
     CHECKS[f"rms_offset_{_band}"] = (("path", "by_speed_km_h", _band, "rms_m"), "number")
     CHECKS[f"max_offset_{_band}"] = (("path", "by_speed_km_h", _band, "max_m"), "number")
@@ -487,6 +559,56 @@ def run_checks(m, checks):
     return out
 
 
+FIRMWARE_GROUP = "firmware"  # evaluated only for runs with firmware (a task trace or vp_stats.json)
+COMPARE_GROUP = "compare"    # evaluated only with --reference
+
+
+def parse_criteria(path):
+    """A criteria file (docs/testing.md "Criteria files"): '[group]' lines open a group, every other line that is
+    not blank or a '#' comment is a check of that group, e.g. 'max_lane_offset <= 0.3'. Returns [(group, line
+    number, check)]; a bad line raises SystemExit naming the file and line."""
+    out, group = [], None
+    try:
+        text = pathlib.Path(path).read_text()
+    except OSError as e:
+        raise SystemExit(f"{path}: cannot read the criteria file: {e.strerror}")
+    for number, raw in enumerate(text.splitlines(), start=1):
+        line = raw.split("#", 1)[0].strip()
+        if not line:
+            continue
+        mt = re.fullmatch(r"\[\s*([A-Za-z0-9_ -]+?)\s*\]", line)
+        if mt:
+            group = mt.group(1)
+            continue
+        if line.startswith("["):
+            raise SystemExit(f"{path}:{number}: '{line}': a group is '[name]' (letters, digits, spaces, - and _)")
+        if group is None:
+            raise SystemExit(f"{path}:{number}: '{line}' comes before the first [group] line")
+        try:
+            out.append((group, number, parse_check(line)))
+        except argparse.ArgumentTypeError as e:
+            raise SystemExit(f"{path}:{number}: {e}")
+    if not out:
+        raise SystemExit(f"{path}: no criteria (lines such as 'max_lane_offset <= 0.3' under a [group] line)")
+    return out
+
+
+def run_criteria(m, criteria, path):
+    """Each criterion's result; the firmware group is skipped without firmware, compare without a reference."""
+    out = []
+    for group, number, check in criteria:
+        skipped = ((group == FIRMWARE_GROUP and "firmware" not in m) or (group == COMPARE_GROUP and "compare" not in m))
+        if skipped:
+            r = {"check": check[0], "metric": check[1], "value": None, "passed": True,
+                 "wanted": "yes" if check[2] is None else f"{check[2]} {check[3]:g}"}
+        else:
+            r = run_checks(m, [check])[0]
+        r.update({"group": group, "line": number, "file": str(path),
+                  "status": "skipped" if skipped else "pass" if r["passed"] else "fail"})
+        out.append(r)
+    return out
+
+
 def check_text(c):
     v = c["value"]
     shown = ("not measured (no such columns in results.csv)" if v is None else ("yes" if v else "no")
@@ -502,9 +624,19 @@ def checks_markdown(checks):
     return "\n".join(lines) + "\n"
 
 
+def criteria_markdown(criteria):
+    lines = ["| group | criterion | result |", "|---|---|---|"]
+    for c in criteria:
+        result = {"pass": "pass", "fail": "**FAIL**", "skipped": "skipped"}[c["status"]]
+        detail = "" if c["status"] == "skipped" else ": " + check_text(c)
+        lines.append(f"| {c['group']} | `{c['check']}` | {result}{detail} |")
+    return "\n".join(lines) + "\n"
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("results_dir", help="the --out directory of an adas-cosim run (results.csv, summary.json)")
+    ap.add_argument("results_dir", nargs="?",
+                    help="the --out directory of an adas-cosim run (results.csv, summary.json)")
     ap.add_argument("--json", help="where to write the metrics as JSON (default RESULTS_DIR/metrics.json)")
     ap.add_argument("--md", help="where to write the markdown report (default RESULTS_DIR/metrics.md)")
     ap.add_argument("--traffic", default="traffic", help="the traffic component's name (default traffic)")
@@ -519,25 +651,55 @@ def main(argv=None):
                     help="standing at most this before the end of the route counts as stopped at its end [m]")
     ap.add_argument("--route-complete-margin", type=float, default=30.0,
                     help="progress at most this short of the route's length counts as completed [m]")
+    ap.add_argument("--criteria", metavar="FILE",
+                    help="a criteria file (groups of checks, docs/testing.md): each is evaluated into metrics.json "
+                         "\"criteria\"; exit 1 when one fails")
+    ap.add_argument("--validate", action="store_true",
+                    help="with --criteria: only check the file's syntax and names (no RESULTS_DIR needed)")
+    ap.add_argument("--plots", metavar="DIR",
+                    help="with --criteria: a PNG per failing criterion into DIR (its signal, threshold and worst moment)")
+    ap.add_argument("--reference", metavar="DIR",
+                    help="another run of the same scenario (e.g. model in the loop) to compare traces with")
     ap.add_argument("--check", action="append", type=parse_check, default=[], metavar="CHECK",
                     help="NAME (yes/no metrics) or NAME<=NUMBER (<, >=, >, ==): fail (exit 1) unless it holds; "
                          "repeatable; the names are listed above")
     args = ap.parse_args(argv)
+    criteria = parse_criteria(args.criteria) if args.criteria else None
+    if args.validate:
+        if not criteria:
+            ap.error("--validate needs --criteria FILE")
+        print(f"{args.criteria}: {len(criteria)} criteria in {len({g for g, _, _ in criteria})} groups")
+        return 0
+    if not args.results_dir:
+        ap.error("RESULTS_DIR is needed (the --out directory of an adas-cosim run)")
     m = metrics(args.results_dir, args.traffic, args.vehicle, args.gap_threshold, args.half_width,
-                args.stop_line_window, args.route_end_window, args.driver, args.route_complete_margin)
+                args.stop_line_window, args.route_end_window, args.driver, args.route_complete_margin,
+                args.reference)
     d = pathlib.Path(args.results_dir)
     json_path = pathlib.Path(args.json) if args.json else d / "metrics.json"
     md_path = pathlib.Path(args.md) if args.md else d / "metrics.md"
     if args.check:
         m["checks"] = run_checks(m, args.check)
+    if criteria:
+        m["criteria"] = run_criteria(m, criteria, args.criteria)
+        if args.plots:
+            import verdict_plots
+            header = read_header(d / "results.csv")
+            lka = next((h for h in header if h.endswith(".steer_adas")), None)
+            verdict_plots.plot_failures(d, m, m["criteria"], args.plots, read_columns, lka)
     json_path.write_text(json.dumps(m, indent=2) + "\n")
     text = markdown(m) + ("\n" + checks_markdown(m["checks"]) if args.check else "")
+    if criteria:
+        text += "\n" + criteria_markdown(m["criteria"])
     md_path.write_text(text)
     print(text, end="")
     failed = [c for c in m.get("checks", []) if not c["passed"]]
     for c in failed:
         print(f"{d / 'results.csv'}: check failed: {check_text(c)}", file=sys.stderr)
-    return 1 if failed else 0
+    failed_criteria = [c for c in m.get("criteria", []) if c["status"] == "fail"]
+    for c in failed_criteria:
+        print(f"{c['file']}:{c['line']}: [{c['group']}] failed: {check_text(c)}", file=sys.stderr)
+    return 1 if failed or failed_criteria else 0
 
 
 if __name__ == "__main__":

@@ -6,13 +6,16 @@ The vECU's trace port file (CSV `time_ns,value`) holds the kernel's records, val
 event, 7 task terminated, 8 waiting task released. Time between two records belongs to the innermost ISR in
 progress, else to the running task, else to idle; so execution times are net of preemption and of interrupts.
 
-For every task: jobs (activation → termination), execution time, response time (activation → termination) and
-the activation period with its jitter; for every ISR: count and execution time. Records with other kinds (the
-application's own trace writes) are ignored.
+For every task: jobs (activation → termination), execution time, response time (activation → termination), the
+activation period with its jitter and the deadline misses; for every ISR: count and execution time. A task's
+deadline is the cycle of the alarm that activates it (os_cfg-names.json, "alarms": period_ns); a job misses it when
+its response time exceeds it. Without an alarm, a job misses when it ends after the task's next activation. Records
+with other kinds (the application's own trace writes) are ignored.
 
   scripts/task_trace.py TRACE.csv [--names os_cfg-names.json] [--json out.json]
 """
 import argparse
+import bisect
 import csv
 import json
 import sys
@@ -29,8 +32,10 @@ def stats(values):
 
 
 class Task:
-    def __init__(self, name):
+    def __init__(self, name, deadline_ns=None):
         self.name = name
+        self.deadline_ns = deadline_ns  # the activating alarm's cycle, or None
+        self.jobs = []  # (activation, termination) of every job that ended
         self.pending = deque()  # activation times of jobs not yet terminated (BCC2: several)
         self.current_exec = 0
         self.exec = []
@@ -38,6 +43,12 @@ class Task:
         self.activations = []
         self.preemptions = 0
         self.waits = 0
+
+    def deadline_misses(self):
+        if self.deadline_ns is not None:
+            return sum(1 for a, t in self.jobs if t - a > self.deadline_ns)
+        return sum(1 for a, t in self.jobs
+                   if (k := bisect.bisect_right(self.activations, a)) < len(self.activations) and t > self.activations[k])
 
     def report(self):
         periods = [b - a for a, b in zip(self.activations, self.activations[1:])]
@@ -50,6 +61,8 @@ class Task:
             "exec_ns": stats(self.exec),
             "response_ns": stats(self.response),
             "period_ns": stats(periods),
+            "deadline_ns": self.deadline_ns,
+            "deadline_misses": self.deadline_misses(),
         }
         if periods:
             mean = sum(periods) / len(periods)
@@ -66,15 +79,17 @@ class Isr:
         return {"name": self.name, "count": len(self.exec), "exec_ns": stats(self.exec)}
 
 
-def analyse(records, task_names=None, isr_names=None):
-    """records: (time_ns, value) in time order. Returns the report dict."""
+def analyse(records, task_names=None, isr_names=None, deadlines=None):
+    """records: (time_ns, value) in time order; deadlines: task name → ns. Returns the report dict."""
     task_names = task_names or {}
     isr_names = isr_names or {}
+    deadlines = deadlines or {}
     tasks, isrs = {}, {}
 
     def task(i):
         if i not in tasks:
-            tasks[i] = Task(task_names.get(i, "task%d" % i))
+            name = task_names.get(i, "task%d" % i)
+            tasks[i] = Task(name, deadlines.get(name))
         return tasks[i]
 
     def isr(i):
@@ -114,7 +129,9 @@ def analyse(records, task_names=None, isr_names=None):
             tk.exec.append(tk.current_exec)
             tk.current_exec = 0
             if tk.pending:
-                tk.response.append(t - tk.pending.popleft())
+                activated = tk.pending.popleft()
+                tk.response.append(t - activated)
+                tk.jobs.append((activated, t))
             running = None
         elif kind == ACTIVATE:
             tk = task(ident)
@@ -175,6 +192,14 @@ def load_names(path):
     return ({t["id"]: t["name"] for t in n.get("tasks", [])}, {i["id"]: i["name"] for i in n.get("isrs", [])})
 
 
+def load_deadlines(path):
+    """Task name → the cycle (ns) of the alarm that activates it, from os_cfg-names.json."""
+    with open(path) as f:
+        n = json.load(f)
+    return {a["task"]: a["period_ns"] for a in n.get("alarms", [])
+            if a.get("action") == "ACTIVATETASK" and a.get("period_ns")}
+
+
 def read_trace(path):
     records = []
     with open(path, newline="") as f:
@@ -215,11 +240,12 @@ def main():
     ap.add_argument("--json", help="also write the report as JSON to this file")
     args = ap.parse_args()
     task_names, isr_names = load_names(args.names) if args.names else ({}, {})
+    deadlines = load_deadlines(args.names) if args.names else {}
     try:
         records = read_trace(args.trace)
     except (OSError, ValueError, IndexError) as e:
         sys.exit("task_trace.py: %s: %s (expected CSV time_ns,value)" % (args.trace, e))
-    rep = analyse(records, task_names, isr_names)
+    rep = analyse(records, task_names, isr_names, deadlines)
     print_table(rep, sys.stdout)
     if args.json:
         with open(args.json, "w") as f:

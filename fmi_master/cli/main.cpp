@@ -26,6 +26,7 @@
 #include "report.h"
 #include "scenario.h"
 #include "sweep.h"
+#include "test_command.h"
 #include "temp_root.h"
 #include "validators.h"
 
@@ -262,6 +263,8 @@ int main(int argc, char** argv)
     auto* sweep = adas::cli::add_sweep_command(app, sa);
     adas::cli::report_args rp;
     auto* report = adas::cli::add_report_command(app, rp);
+    adas::cli::test_args ta;
+    auto* test = adas::cli::add_test_command(app, ta);
 
     // `--live a.ssd`: the port is optional, so give the default port before CLI11 reads the file name as one.
     const auto args = adas::cli::live_port_default(argc, argv);
@@ -277,6 +280,7 @@ int main(int argc, char** argv)
         if (*scenario) return adas::cli::scenario_command(sc);
         if (*inspect) return inspect_command(fmu_path);
         if (*report) return adas::cli::report_command(rp);
+        if (*test) return adas::cli::test_command(ta);
     } catch (const std::exception& e) {
         std::cerr << "adas-cosim: error: " << e.what() << adas::resource_hint(e.what()) << "\n";
         return g_cancel.load() ? 130 : 1;

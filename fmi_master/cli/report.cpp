@@ -18,8 +18,7 @@ namespace adas::cli {
 
 namespace {
 
-/// Debian's interpreter, which has python3-matplotlib (scripts/setup.sh), not whatever python3 is first on PATH.
-constexpr const char* python = "/usr/bin/python3";
+constexpr const char* python = python_interpreter;
 
 std::string number(double v)
 {
@@ -48,15 +47,15 @@ CLI::App* add_report_command(CLI::App& app, report_args& a)
     return report;
 }
 
-fs::path find_report_script()
+fs::path find_script(const std::string& name)
 {
     std::error_code ec;
     const auto exe = fs::read_symlink("/proc/self/exe", ec);
-    const auto installed = exe.parent_path().parent_path() / "share" / "adas-cosim" / "report.py";
+    const auto installed = exe.parent_path().parent_path() / "share" / "adas-cosim" / name;
     if (!ec && fs::is_regular_file(installed)) return installed;
-    const auto source = fs::path(ADAS_SOURCE_DIR) / "scripts" / "report.py";
+    const auto source = fs::path(ADAS_SOURCE_DIR) / "scripts" / name;
     if (fs::is_regular_file(source)) return source;
-    throw adas::error("report.py not found in " + installed.string() + " nor " + source.string() +
+    throw adas::error(name + " not found in " + installed.string() + " nor " + source.string() +
                       ": rebuild adas-cosim (cmake --build build --target adas-cosim), which copies it there");
 }
 

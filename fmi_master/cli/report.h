@@ -23,9 +23,14 @@ struct report_args {
 /// Registers the `report` subcommand on `app`, filling `a`; returns the subcommand.
 CLI::App* add_report_command(CLI::App& app, report_args& a);
 
-/// report.py: next to the binary (<bin>/../share/adas-cosim/, where the build copies it), else in the source tree
-/// this binary was built from; throws adas::error naming both places when neither has it.
-std::filesystem::path find_report_script();
+/// A script of scripts/ (report.py, drive_metrics.py): next to the binary (<bin>/../share/adas-cosim/, where the
+/// build links it), else in the source tree this binary was built from; throws adas::error naming both places when
+/// neither has it.
+std::filesystem::path find_script(const std::string& name);
+inline std::filesystem::path find_report_script() { return find_script("report.py"); }
+
+/// Debian's interpreter, which has python3-matplotlib (scripts/setup.sh), not whatever python3 is first on PATH.
+inline constexpr const char* python_interpreter = "/usr/bin/python3";
 
 /// Runs /usr/bin/python3 report.py with the options; returns its exit code (128 + signal when it was killed).
 int report_command(const report_args& a);

@@ -1,8 +1,5 @@
 #include "sweep.h"
 
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
@@ -28,6 +25,7 @@
 #include "adas/core/time.h"
 #include "adas/ssp/system_structure.h"
 #include "child_process.h"
+#include "job_runner.h"
 #include "validators.h"
 
 namespace fs = std::filesystem;
@@ -263,14 +261,6 @@ std::vector<axis> build_axes(const sweep_args& a, const fs::path& scenario, scen
     return axes;
 }
 
-fs::path self_executable()
-{
-    std::error_code ec;
-    auto p = fs::read_symlink("/proc/self/exe", ec);
-    if (ec) throw error("cannot find the adas-cosim executable (/proc/self/exe): " + ec.message());
-    return p;
-}
-
 std::vector<run_plan> plan_runs(const sweep_args& a, const fs::path& scenario, const fs::path& out)
 {
     scenario_set set;
@@ -329,13 +319,6 @@ ojson run_record(const run_plan& r)
     return j;
 }
 
-void write_file(const fs::path& file, const std::string& text)
-{
-    std::ofstream o(file);
-    o << text;
-    if (!o) throw error("cannot write " + file.string() + "; check that the directory is writable");
-}
-
 // ---- the summary ------------------------------------------------------------------------------------------
 
 /// One row of the summary.
@@ -392,15 +375,6 @@ void csv_metrics(const fs::path& file, std::map<std::string, std::string>& cells
     }
     if (min_gap < 1e300) cells["min_leader_gap_m"] = number(min_gap, "%.4g");
     if (max_off >= 0) cells["max_abs_lane_offset_m"] = number(max_off, "%.4g");
-}
-
-std::string last_line(const fs::path& file)
-{
-    std::ifstream in(file);
-    std::string line, last;
-    while (std::getline(in, line))
-        if (line.find_first_not_of(" \t\r") != std::string::npos) last = line;
-    return last;
 }
 
 bool is_run_dir(const fs::path& d)
@@ -553,8 +527,8 @@ summary_counts write_summary(const fs::path& dir, std::vector<fs::path> runs)
                        std::to_string(n.failed) + " failed" +
                        (n.other ? ", " + std::to_string(n.other) + " cancelled or not run" : std::string()) +
                        ". Times in seconds; real_time_factor = wall / simulated time (< 1 faster than real time).\n\n";
-    write_file(dir / "summary.csv", csv);
-    write_file(dir / "summary.md", head + md);
+    write_text_file(dir / "summary.csv", csv);
+    write_text_file(dir / "summary.md", head + md);
     return n;
 }
 
@@ -566,80 +540,32 @@ void prepare_dir(const run_plan& r)
     fs::create_directories(r.dir, ec);
     if (ec) throw error("cannot create " + r.dir.string() + ": " + ec.message());
     for (const char* f : run_files) fs::remove(r.dir / f, ec);
-    write_file(r.dir / "sweep.json", run_record(r).dump(2) + "\n");
+    write_text_file(r.dir / "sweep.json", run_record(r).dump(2) + "\n");
 }
 
-/// Runs `runs` `jobs` at a time; on SIGINT/SIGTERM stops starting new ones, ends the running ones (SIGTERM, SIGKILL
-/// after 10 s) and reaps them. Returns the directories of the runs that were started and whether it was interrupted.
+/// Runs `runs` `jobs` at a time (run_jobs: a signal ends the running ones). Returns the directories of the runs that
+/// were started and whether it was interrupted.
 std::pair<std::vector<fs::path>, bool> run_all(const std::vector<run_plan>& runs, unsigned jobs)
 {
-    sigset_t wait_set, old;
-    sigemptyset(&wait_set);
-    sigaddset(&wait_set, SIGCHLD);
-    sigaddset(&wait_set, SIGINT);
-    sigaddset(&wait_set, SIGTERM);
-    // Blocked, the signals queue up for sigtimedwait below: no handler, no race between a check and a wait.
-    sigprocmask(SIG_BLOCK, &wait_set, &old);
-
-    using clock = std::chrono::steady_clock;
-    struct child {
-        std::size_t run;
-        clock::time_point start;
-    };
-    std::map<pid_t, child> running;
-    std::vector<fs::path> started;
-    std::size_t next = 0, done = 0;
-    bool cancelled = false;
-    clock::time_point kill_at{};
+    std::size_t done = 0;
     const auto total = std::to_string(runs.size());
-    try {
-        for (;;) {
-            while (!cancelled && next < runs.size() && running.size() < jobs) {
-                const auto& r = runs[next];
-                prepare_dir(r);
-                running[spawn_process(r.argv, r.dir / "run.log")] = {next, clock::now()};
-                started.push_back(r.dir);
-                ++next;
-            }
-            if (running.empty()) break;
-            int status = 0;
-            const pid_t pid = ::waitpid(-1, &status, WNOHANG);
-            if (pid > 0) {
-                auto it = running.find(pid);
-                if (it == running.end()) continue;
-                const auto& r = runs[it->second.run];
-                const double wall = std::chrono::duration<double>(clock::now() - it->second.start).count();
-                write_file(r.dir / "exit_code", std::to_string(exit_code_of(status)) + "\n");
-                running.erase(it);
-                const auto row = load_run(r.dir);
-                std::cout << "[" << ++done << "/" << total << "] " << r.name << "  " << row.status << "  "
-                          << number(wall, "%.2f") << " s" << (row.error.empty() ? "" : "  " + row.error) << std::endl;
-                continue;
-            }
-            if (pid < 0 && errno != EINTR) break; // no children left (should not happen with `running` non-empty)
-            timespec ts{0, 200'000'000};
-            siginfo_t info;
-            const int sig = ::sigtimedwait(&wait_set, &info, &ts);
-            if ((sig == SIGINT || sig == SIGTERM) && !cancelled) {
-                cancelled = true;
-                kill_at = clock::now() + std::chrono::seconds(10);
-                std::cout << "adas-cosim sweep: " << (sig == SIGINT ? "interrupted" : "terminated") << "; ending "
-                          << running.size() << " running run(s), " << runs.size() - next << " not started" << std::endl;
-                for (const auto& [p, c] : running) ::kill(p, SIGTERM);
-            }
-            if (cancelled && kill_at != clock::time_point{} && clock::now() > kill_at) {
-                for (const auto& [p, c] : running) ::kill(p, SIGKILL);
-                kill_at = {};
-            }
-        }
-    } catch (...) {
-        for (const auto& [p, c] : running) ::kill(p, SIGTERM);
-        for (const auto& [p, c] : running) ::waitpid(p, nullptr, 0);
-        sigprocmask(SIG_SETMASK, &old, nullptr);
-        throw;
-    }
-    sigprocmask(SIG_SETMASK, &old, nullptr);
-    return {started, cancelled};
+    const auto outcome = run_jobs(
+        runs.size(), jobs,
+        [&](std::size_t i) {
+            prepare_dir(runs[i]);
+            return job{runs[i].argv, runs[i].dir / "run.log"};
+        },
+        [&](std::size_t i, int exit_code, double wall) {
+            const auto& r = runs[i];
+            write_text_file(r.dir / "exit_code", std::to_string(exit_code) + "\n");
+            const auto row = load_run(r.dir);
+            std::cout << "[" << ++done << "/" << total << "] " << r.name << "  " << row.status << "  "
+                      << number(wall, "%.2f") << " s" << (row.error.empty() ? "" : "  " + row.error) << std::endl;
+        },
+        "adas-cosim sweep");
+    std::vector<fs::path> started;
+    for (auto i : outcome.started) started.push_back(runs[i].dir);
+    return {started, outcome.cancelled};
 }
 
 /// One line of the GNU parallel job list: self-contained, so that it also runs on another host that sees the same paths.
@@ -704,7 +630,7 @@ int sweep_command(const sweep_args& a)
         const auto cwd = fs::current_path();
         std::string text;
         for (const auto& r : runs) text += job_line(r, cwd) + "\n";
-        write_file(a.emit_jobs, text);
+        write_text_file(a.emit_jobs, text);
         std::cout << runs.size() << " jobs written to " << a.emit_jobs << " (one shell command a line, each writing "
                   << "its own directory under " << out.string() << "). Run them with GNU parallel, here or on hosts "
                   << "that see the same paths:\n"
