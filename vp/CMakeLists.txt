@@ -67,6 +67,7 @@ target_sources(adas_systemc INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/src/sc_main_st
 
 add_library(adas_vp STATIC
   src/arm_insn.cpp
+  src/calibration.cpp
   src/cpu.cpp
   src/can_bus.cpp
   src/can_controller.cpp

@@ -6,8 +6,8 @@ set_target_properties(sc_frames PROPERTIES POSITION_INDEPENDENT_CODE ON C_STANDA
 target_compile_options(sc_frames PRIVATE -Wall -Wextra)
 
 adas_add_firmware_library(sc_frames
-  SOURCES common/sc_frames.c
-  INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}/common)
+  SOURCES common/sc_frames.c common/sc_cal_lka.c common/sc_cal_atc.c
+  INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}/common ${PROJECT_SOURCE_DIR}/ecu_apps/adas/include)
 set_property(GLOBAL PROPERTY ADAS_FW_INCLUDES_sc_frames ${CMAKE_CURRENT_SOURCE_DIR}/common)
 
 # SCA: LKA and ATC bare metal on one vECU; SCC: ATC on ecu1, LKA on ecu2 (platform files sca/, scc/).

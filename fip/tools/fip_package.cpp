@@ -125,7 +125,7 @@ struct variable_spec {
     std::string initial;     ///< empty: no attribute (the FMI default applies)
     std::optional<json> start;
     std::string unit, description;
-    std::string declared_type; ///< String only: adas.Path or adas.PathOrName (docs/paths.md); empty none
+    std::string declared_type; ///< String only: adas.Path, adas.PathOrName (docs/paths.md), adas.Calibration; empty none
     unsigned vr = 0;
 };
 
@@ -340,9 +340,10 @@ package_spec load_list(const fs::path& file, const std::optional<std::string>& n
         v.description = get_string(jv, "description", where);
         v.declared_type = get_string(jv, "declared_type", where);
         if (!v.declared_type.empty() && (v.type != base_type::string ||
-                                         (v.declared_type != "adas.Path" && v.declared_type != "adas.PathOrName")))
+                                         (v.declared_type != "adas.Path" && v.declared_type != "adas.PathOrName" &&
+                                          v.declared_type != "adas.Calibration")))
             throw package_error(where + ": \"declared_type\" \"" + v.declared_type + "\" is not one of the "
-                                "project's String types adas.Path, adas.PathOrName (docs/paths.md), or the variable "
+                                "project's String types adas.Path, adas.PathOrName (docs/paths.md), adas.Calibration, or the variable "
                                 "is not a String");
         if (!v.unit.empty() && v.type != base_type::real)
             throw package_error(where + ": only a Real can have a unit");
@@ -422,9 +423,14 @@ std::string model_description_xml(const package_spec& p, const std::string& guid
     if (!types.empty()) {
         x << "  <TypeDefinitions>\n";
         for (const auto& t : types)
-            x << "    <SimpleType name=\"" << t << "\" description=\"a file path: relative to the file that names it "
-              << (t == "adas.PathOrName" ? "(a bare name without such a file is a built-in name) " : "")
-              << "(docs/paths.md)\"><String/></SimpleType>\n";
+            x << "    <SimpleType name=\"" << t << "\" description=\""
+              << (t == "adas.Calibration"
+                      ? "firmware calibration NAME=VALUE or VECU.NAME=VALUE pairs; adas-cosim run --param COMPONENT.VECU.NAME=VALUE "
+                        "adds one (docs/calibration.md)"
+                      : std::string("a file path: relative to the file that names it ") +
+                            (t == "adas.PathOrName" ? "(a bare name without such a file is a built-in name) " : "") +
+                            "(docs/paths.md)")
+              << "\"><String/></SimpleType>\n";
         x << "  </TypeDefinitions>\n";
     }
     x << "  <LogCategories>\n"

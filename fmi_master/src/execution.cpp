@@ -466,6 +466,14 @@ void execution::resolve_start_values(const ssp::system_structure& system)
         for (const auto& p : system.components[si].parameters)
             resolve(si, p.name, p.value, from_ssp(p.type), at_location(p.file, p.line, "parameter"),
                     fs::absolute(p.file).parent_path());
+    // A component with an adas.Calibration variable (vp.fmu) collects its calibration from the .ssd's value and
+    // every --param COMPONENT.calibration=… or COMPONENT.VECU.NAME=VALUE, in order (docs/calibration.md).
+    std::map<std::size_t, std::string> calibration;
+    auto calibration_variable = [&](std::size_t si) -> const fmi::scalar_variable* {
+        for (const auto& v : sys_.slaves[si].fmu->description().variables)
+            if (v.declared_type == "adas.Calibration") return &v;
+        return nullptr;
+    };
     for (const auto& assignment : options_.parameters) {
         const auto eq = assignment.find('=');
         const auto dot = assignment.find('.');
@@ -475,9 +483,23 @@ void execution::resolve_start_values(const ssp::system_structure& system)
         std::size_t si = 0;
         while (si < sys_.slaves.size() && sys_.slaves[si].name != comp) ++si;
         if (si == sys_.slaves.size()) throw error("--param '" + assignment + "': no component '" + comp + "'");
-        resolve(si, assignment.substr(dot + 1, eq - dot - 1), assignment.substr(eq + 1), std::nullopt,
-                "--param '" + assignment + "'", fs::current_path());
+        const std::string var = assignment.substr(dot + 1, eq - dot - 1), value = assignment.substr(eq + 1);
+        if (const auto* cal = calibration_variable(si)) {
+            const bool whole = var == cal->name;
+            const bool pair = var.find('.') != std::string::npos && !sys_.slaves[si].fmu->description().find(var);
+            if (whole || pair) {
+                if (!calibration.count(si))
+                    for (const auto& p : system.components[si].parameters)
+                        if (p.name == cal->name) calibration[si] = p.value;
+                calibration[si] += (calibration[si].empty() ? "" : " ") + (whole ? value : var + "=" + value);
+                continue;
+            }
+        }
+        resolve(si, var, value, std::nullopt, "--param '" + assignment + "'", fs::current_path());
     }
+    for (const auto& [si, text] : calibration)
+        resolve(si, calibration_variable(si)->name, text, std::nullopt, "--param " + sys_.slaves[si].name + ".calibration",
+                fs::current_path());
 }
 
 void execution::initialize()

@@ -18,6 +18,10 @@ if(TARGET adas-cosim AND TARGET traffic_fmu AND TARGET vehicle_fmu AND TARGET dr
            COMMAND ${ADAS_TESTING_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_adas_cosim_test.py
                    --cosim $<TARGET_FILE:adas-cosim>)
   set_tests_properties(adas_cosim_test PROPERTIES LABELS testing TIMEOUT 600)
+  add_test(NAME broken_firmware
+           COMMAND ${ADAS_TESTING_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_broken_firmware.py
+                   --cosim $<TARGET_FILE:adas-cosim>)
+  set_tests_properties(broken_firmware PROPERTIES LABELS testing TIMEOUT 900 PROCESSORS 2)
   # The catalogue in CI: its shortest entries, as MiL and SCD, through adas-cosim test (the whole catalogue:
   # `adas-cosim test -j 2`, docs/testing.md).
   add_test(NAME catalogue_short

@@ -96,7 +96,7 @@ TEST(PlatformConfig, ErrorsNameFileLineAndPath)
     EXPECT_EQ(error_of("{\n  \"vecus\": [\n    {\"firmware\": \"a.elf\",\n     \"clock_hz\": 0}\n  ]\n}"),
               "/cfg/platform.json:4: vecus[0].clock_hz: 0 is out of range (1 … 1000000000)");
     EXPECT_EQ(error_of("{\n  \"vecus\": [{\"firmware\": \"a.elf\", \"clok_hz\": 5}]\n}").rfind(
-                  "/cfg/platform.json:2: vecus[0].clok_hz: unknown key (allowed here: can_bus, clock_hz, firmware", 0),
+                  "/cfg/platform.json:2: vecus[0].clok_hz: unknown key (allowed here: calibration, can_bus, clock_hz, firmware", 0),
               0u);
     EXPECT_EQ(error_of("{\"quantum\": \"1 fortnight\", \"vecus\": [{\"firmware\": \"a.elf\"}]}").substr(0, 55),
               "/cfg/platform.json:1: quantum: invalid duration '1 fort");

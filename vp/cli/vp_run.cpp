@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "adas/core/error.h"
+#include "adas/vp/calibration.h"
 #include "adas/vp/gdb_server.h"
 #include "adas/vp/platform.h"
 
@@ -73,6 +74,11 @@ int main(int argc, char** argv)
     app.add_option("--can-trace", can_trace, "Write the first CAN bus's frames to this file in candump log format "
                                              "(overrides its \"trace\" in the platform file)");
     app.add_flag("-q,--quiet", quiet, "No statistics on stderr");
+    std::vector<std::string> calibration;
+    bool list_calibration = false;
+    app.add_option("--cal", calibration, "Calibrate the firmware: NAME=VALUE (every vECU that has NAME) or "
+                                         "VECU.NAME=VALUE, repeatable (docs/calibration.md)");
+    app.add_flag("--calibration", list_calibration, "List each vECU's calibratable parameters and exit");
     app.set_version_flag("--version", [] {
         return "vp-run: libunicorn " + adas::vp::libunicorn_version() + " (" + adas::vp::libunicorn_library() + ")";
     });
@@ -94,6 +100,18 @@ int main(int argc, char** argv)
         if (!can_trace.empty()) {
             if (cfg.can.empty()) throw adas::error("--can-trace: the platform has no CAN bus (\"can\": [] in the platform file)");
             cfg.can.front().trace = can_trace;
+        }
+        for (const auto& c : calibration) vp::add_calibration(cfg, c);
+        if (list_calibration) {
+            for (const auto& v : cfg.vecus) {
+                auto image = vp::load_elf(v.firmware);
+                vp::apply_calibration(image, v.calibration, v.name);
+                const auto table = vp::read_calibration(image);
+                std::printf("%s (%s): %s", v.name.c_str(), v.firmware.string().c_str(),
+                            table.empty() ? "no calibration table\n" : "\n");
+                if (!table.empty()) std::printf("%s", vp::calibration_table_text(table).c_str());
+            }
+            return 0;
         }
         if (gdb_port > 0)
             for (std::size_t i = 0; i < cfg.vecus.size(); ++i) {

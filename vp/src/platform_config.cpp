@@ -12,6 +12,8 @@
 
 #include "adas/core/error.h"
 #include "adas/core/line_index.h"
+#include "adas/vp/calibration.h"
+#include "adas/vp/elf_loader.h"
 #include "adas/vp/memory_map.h"
 #include "adas/vp/sync_strategy.h"
 
@@ -180,7 +182,7 @@ vecu_config parse_vecu(const reader& r, const json& j, const std::string& ptr, u
     if (!j.is_object()) r.fail(ptr, "expected an object describing a vECU");
     r.only_keys(j, ptr,
                 {"name", "firmware", "clock_hz", "ram_size", "rom", "timclk_hz", "uart", "trace_file", "trace_names",
-                 "gdb_port", "gdb_wait", "on_fault", "vfp_at_reset", "can_bus", "translation_buffer"});
+                 "gdb_port", "gdb_wait", "on_fault", "vfp_at_reset", "can_bus", "translation_buffer", "calibration"});
     vecu_config v;
     v.name = j.contains("name") ? r.string(j["name"], ptr + "/name") : "ecu" + std::to_string(index);
     if (v.name.empty() || !std::all_of(v.name.begin(), v.name.end(), [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; }))
@@ -193,6 +195,14 @@ vecu_config parse_vecu(const reader& r, const json& j, const std::string& ptr, u
         v.ram_size = r.size(j["ram_size"], ptr + "/ram_size");
         if (v.ram_size == 0 || v.ram_size % 4096 || v.ram_size > (256u << 20))
             r.fail(ptr + "/ram_size", "must be a multiple of 4 KiB between 4 KiB and 256 MiB");
+    }
+    if (j.contains("calibration")) {
+        const auto& cal = j["calibration"];
+        if (!cal.is_object()) r.fail(ptr + "/calibration", "expected an object of parameter names and numbers, e.g. {\"lka_distance_gain\": 1.5}");
+        for (const auto& [name, value] : cal.items()) {
+            if (!value.is_number()) r.fail(ptr + "/calibration/" + name, "expected a number, got " + value.dump());
+            v.calibration[name] = value.get<double>();
+        }
     }
     if (j.contains("translation_buffer")) {
         v.cpu.translation_buffer = r.size(j["translation_buffer"], ptr + "/translation_buffer");
@@ -392,6 +402,34 @@ platform_config single_vecu_platform(const std::filesystem::path& elf)
     v.firmware = elf;
     c.vecus.push_back(v);
     return c;
+}
+
+void add_calibration(platform_config& cfg, const std::string& list)
+{
+    for (const auto& [vecu, values] : parse_calibration_list(list)) {
+        if (!vecu.empty()) {
+            auto it = std::find_if(cfg.vecus.begin(), cfg.vecus.end(), [&](const vecu_config& v) { return v.name == vecu; });
+            if (it == cfg.vecus.end()) {
+                std::string names;
+                for (const auto& v : cfg.vecus) names += (names.empty() ? "" : ", ") + v.name;
+                throw error("calibration " + vecu + ".…: the platform has no vECU '" + vecu + "' (it has " + names + ")");
+            }
+            for (const auto& [name, value] : values) it->calibration[name] = value;
+            continue;
+        }
+        // Unqualified: every vECU whose firmware declares the parameter.
+        for (const auto& [name, value] : values) {
+            bool any = false;
+            for (auto& v : cfg.vecus) {
+                const auto table = read_calibration(load_elf(v.firmware));
+                if (std::any_of(table.begin(), table.end(), [&](const calibration_entry& e) { return e.name == name; })) {
+                    v.calibration[name] = value;
+                    any = true;
+                }
+            }
+            if (!any) throw error("calibration " + name + ": no vECU's firmware has this parameter (vp-run --calibration lists them)");
+        }
+    }
 }
 
 } // namespace adas::vp

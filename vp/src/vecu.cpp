@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "adas/core/error.h"
+#include "adas/vp/calibration.h"
 #include "adas/vp/gdb_server.h"
 #include "adas/vp/memory_map.h"
 
@@ -118,7 +119,10 @@ vecu::vecu(sc_core::sc_module_name name, const vecu_config& config)
     }
     // Loading needs no bus: the image goes straight into host memory, and the CPU maps that memory at the end
     // of elaboration.
-    if (image_) load(*image_);
+    if (image_) {
+        apply_calibration(*image_, config.calibration, ctx_.name());
+        load(*image_);
+    }
 }
 
 vecu::~vecu() = default;

@@ -91,6 +91,7 @@ struct parameters {
     std::string can_bus;
     std::string stats_file;
     std::string can_trace;
+    std::string calibration;
     double load_period = 0;
 };
 
@@ -123,6 +124,10 @@ json variable_list(const vp::dbc::database& db)
                     {"description", "write the residual bus's frames in candump log format here; empty: the platform "
                                     "file's trace, else <bus>.log in the run's folder (adas-cosim run --out); none: "
                                     "no trace"}});
+    vars.push_back(json{{"name", "calibration"}, {"type", "String"}, {"causality", "parameter"}, {"start", p.calibration},
+                    {"declared_type", "adas.Calibration"},
+                    {"description", "calibrate the firmware (docs/calibration.md): NAME=VALUE or VECU.NAME=VALUE pairs "
+                                    "separated by spaces or semicolons, added to the platform file's"}});
     vars.push_back(json{{"name", "load_period"}, {"type", "Real"}, {"causality", "parameter"}, {"start", p.load_period},
                     {"unit", "s"},
                     {"description", "wall seconds over which ecuN_mips and ecuN_idle are measured; 0 never (adas-cosim "
@@ -244,6 +249,7 @@ public:
         v.bind("can_bus", p_.can_bus).parameter();
         v.bind("stats_file", p_.stats_file).parameter();
         v.bind("can_trace", p_.can_trace).parameter();
+        v.bind("calibration", p_.calibration).parameter();
         v.bind("load_period", p_.load_period).parameter().unit("s");
         for (std::size_t i = 0; i < load_slots; ++i) {
             v.bind(load_name(i, "mips"), load_[i].mips).local();
@@ -284,6 +290,7 @@ public:
         if (p_.threads < 0) throw error("threads must be >= 0 (0: the platform file's)");
         if (p_.threads > 0) cfg.threads = static_cast<unsigned>(p_.threads);
         if (!p_.strategy.empty()) cfg.strategy = p_.strategy;
+        vp::add_calibration(cfg, p_.calibration);
         for (auto& v : cfg.vecus) v.uart.console = false; // stdout is the tool's log file; UART files stay
         // The residual bus's CAN bus, found in the file (find_bus below reports a wrong name).
         vp::can_bus_config* rbs_bus = nullptr;

@@ -31,6 +31,14 @@ SECTIONS
         KEEP(*(.fini))
     }
     .rodata : { *(.rodata .rodata.* .gnu.linkonce.r.*) }
+    /* Calibration (docs/calibration.md): the values a tool may set when it loads the image, and their table. */
+    .calibration : { KEEP(*(.calibration)) }
+    .calibration_table : {
+        . = ALIGN(4);
+        __calibration_table_start = .;
+        KEEP(*(.calibration_table))
+        __calibration_table_end = .;
+    }
     .ARM.extab : { *(.ARM.extab* .gnu.linkonce.armextab.*) }
     .ARM.exidx : {
         __exidx_start = .;

@@ -11,6 +11,7 @@
 #include "adas_apps/atc.h"
 #include "adas_apps/lka.h"
 #include "bsp/bsp.h"
+#include "sc_calibration.h"
 #include "sc_frames.h"
 
 static lka_params lka_p;
@@ -34,7 +35,8 @@ static void send(uint32_t id, unsigned dlc, const uint8_t data[8])
 
 static void run_lka(void)
 {
-    const lka_outputs o = lka_step(&lka_p, &lka_s, &lka_in);
+    lka_outputs o = lka_step(&lka_p, &lka_s, &lka_in);
+    sc_lka_after_step(&o); /* calibration: lka_enable, lka_test_load */
     const sc_lka_steering f = {o.steer, o.active};
     uint8_t d[8];
     send(SC_ID_LKA_STEERING, sc_pack_lka_steering(&f, d), d);
@@ -100,10 +102,10 @@ static void on_can(void)
 
 int main(void)
 {
-    lka_default_params(&lka_p);
+    sc_calibrated_lka_params(&lka_p);
     lka_init(&lka_s);
     lka_in = (lka_inputs){.lane_width = -1, .road_width = -1, .d_left = -1, .d_right = -1, .mode = LKA_OFF};
-    atc_default_params(&atc_p);
+    sc_calibrated_atc_params(&atc_p);
     atc_init(&atc_s, now_s());
     atc_in = (atc_inputs){.engine_rpm = 0, .clutch_released = 1, .throttle = 0};
     if (can_init(0) != 0) return 1;

@@ -16,6 +16,7 @@
 #include "adas_apps/lka.h"
 #include "bsp/bsp.h"
 #include "os.h"
+#include "sc_calibration.h"
 #include "sc_frames.h"
 
 #if !defined(SC_WITH_ATC) && !defined(SC_WITH_LKA)
@@ -155,7 +156,8 @@ TASK(LKA)
     li.mode = in.driver.lka_mode;
     li.lane_select = in.driver.lane_select;
 #endif
-    const lka_outputs out = lka_step(&lka_p, &lka_s, &li);
+    lka_outputs out = lka_step(&lka_p, &lka_s, &li);
+    sc_lka_after_step(&out); /* calibration: lka_enable, lka_test_load */
     uint8_t data[8];
     const sc_lka_steering steering = {.steer_adas = out.steer, .adas_steer_active = out.active};
     send(SC_ID_LKA_STEERING, data, sc_pack_lka_steering(&steering, data));
@@ -166,11 +168,11 @@ TASK(LKA)
 void StartupHook(void)
 {
 #if defined(SC_WITH_ATC)
-    atc_default_params(&atc_p);
+    sc_calibrated_atc_params(&atc_p);
     atc_init(&atc_s, 0.0);
 #endif
 #if defined(SC_WITH_LKA)
-    lka_default_params(&lka_p);
+    sc_calibrated_lka_params(&lka_p);
     lka_init(&lka_s);
 #endif
     /* Only the frames this vECU decodes wake it up. */

@@ -9,6 +9,7 @@
 #include <stdint.h>
 
 #include "bsp/bsp.h"
+#include "sc_calibration.h"
 #include "sc_frames.h"
 
 #if defined(ROLE_ATC)
@@ -62,7 +63,7 @@ static void on_frame(const struct can_msg* m)
 
 static void init_app(void)
 {
-    atc_default_params(&atc_p);
+    sc_calibrated_atc_params(&atc_p);
     atc_init(&atc_s, now_s());
     atc_in = (atc_inputs){.engine_rpm = 0, .clutch_released = 1, .throttle = 0};
     can_set_filter(0, SC_ID_RBS_DRIVER, 0x7FF, 0);
@@ -92,7 +93,8 @@ static void on_frame(const struct can_msg* m)
         sc_unpack_rbs_lane_angles(m->data, &a);
         lka_in.veh_road_angle = a.veh_road_angle;
         lka_in.seg_rel_yaw = a.seg_rel_yaw;
-        const lka_outputs o = lka_step(&lka_p, &lka_s, &lka_in);
+        lka_outputs o = lka_step(&lka_p, &lka_s, &lka_in);
+        sc_lka_after_step(&o); /* calibration: lka_enable, lka_test_load */
         const sc_lka_steering f = {o.steer, o.active};
         uint8_t d[8];
         send(SC_ID_LKA_STEERING, sc_pack_lka_steering(&f, d), d);
@@ -101,7 +103,7 @@ static void on_frame(const struct can_msg* m)
 
 static void init_app(void)
 {
-    lka_default_params(&lka_p);
+    sc_calibrated_lka_params(&lka_p);
     lka_init(&lka_s);
     lka_in = (lka_inputs){.lane_width = -1, .road_width = -1, .d_left = -1, .d_right = -1, .mode = LKA_OFF};
     can_set_filter(0, SC_ID_RBS_LANE_GEOMETRY, 0x7FE, 0); /* 0x200, 0x201 */

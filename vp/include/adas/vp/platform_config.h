@@ -38,6 +38,10 @@ platform_config load_platform_config(const std::filesystem::path& file);
 platform_config parse_platform_config(const std::string& text, const std::filesystem::path& source);
 /// A one-vECU platform running `elf` with the defaults (what `vp-run firmware.elf` uses).
 platform_config single_vecu_platform(const std::filesystem::path& elf);
+/// Adds calibration values to the vECUs (docs/calibration.md): `list` holds NAME=VALUE (every vECU whose firmware
+/// has NAME) or VECU.NAME=VALUE pairs, separated by spaces, commas or semicolons. Throws for an unknown vECU, or a
+/// NAME no vECU's firmware declares.
+void add_calibration(platform_config& cfg, const std::string& list);
 /// Parses sizes such as 16777216, "16MiB", "64KiB", "0x1000000".
 std::uint64_t parse_size(const std::string& text);
 

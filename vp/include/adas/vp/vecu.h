@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -60,6 +61,8 @@ struct vecu_config {
     int gdb_port = 0;                     ///< 0: no GDB server
     bool gdb_wait = true;                 ///< with a GDB server: halt at reset until gdb attaches and continues
     std::string can_bus_name;             ///< the CAN bus its controller is on (empty: the platform's first)
+    /// Calibration values written into the firmware image before it is loaded (docs/calibration.md).
+    std::map<std::string, double> calibration;
 };
 
 /// Where a trace's names go: beside `trace_file`, "x.trace.csv" → "x.names.json" (any other "x.csv" → "x.names.json"),
