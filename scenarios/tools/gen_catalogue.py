@@ -15,6 +15,8 @@ sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
 import gen_sc_scenarios as sc  # noqa: E402
 
 R, I, S = "Real", "Integer", "String"
+# n2_5 → n7_5 east, then south to n7_3, east to n8_3, south to n8_2 (docs/driver.md "Route mode")
+CITY_ROUTE = ("n2_5-n3_5 n3_5-n4_5 n4_5-n5_5 n5_5-n6_5 n6_5-n7_5 n7_5-n7_4 n7_4-n7_3 n7_3-n8_3 n8_3-n8_2")
 HANDS_OFF = {"steer_gain": (R, "0"), "heading_gain": (R, "0")}  # the driver's aim is straight ahead: LKA steers alone
 
 # entry → its net, what it shows (a comment in each file) and the variant (gen_sc_scenarios.scenario)
@@ -36,6 +38,18 @@ ENTRIES = {
         "vehicle": {"start_pos": (R, "300"), "precipitation": (R, "10")},
         "driver": dict(HANDS_OFF, max_accel=(R, "3.0"), speed_factor=(R, "0.75")),
         "stop": "100", "where": "the country road (main_e0, 300 m in, from standstill)"}),
+    "city_route": ("city", "A city route with three junction turns, lights and traffic, the driver in route mode, the "
+                           "ATC calibrated for the city (up at 2300, down at 1100 1/min): 1st to 4th gear and back.", {
+        "traffic_extra": {"ego_route": (S, CITY_ROUTE)},
+        "driver": {"net": (S, "../../../build/sumo_nets/city/city.net.xml"), "route": (S, CITY_ROUTE),
+                   "front_axle_offset": (R, "1.05"), "max_steer": (R, "0.6")},
+        "adas": {"atc_upshift_rpm": (R, "2300"), "atc_downshift_rpm": (R, "1100")},
+        "calibration": "atc_upshift_rpm=2300 atc_downshift_rpm=1100",
+        "connections": [("vehicle", "x", "driver", "x"), ("vehicle", "y", "driver", "y"),
+                        ("traffic", "yield_dist", "driver", "yield_dist")],
+        "record": "+driver.path_offset +driver.route_length +driver.route_progress +driver.route_done "
+                  "+driver.lane_changing +driver.turns_done",
+        "stop": "230", "where": "the city network (edge n2_5-n3_5, 10 m in, from standstill)"}),
     "city_stop_and_go": ("city", "City traffic with lights: stop and go behind the traffic, ATC up and down.", {
         "stop": "60"}),
     "city_snow": ("city", "The city drive on packed snow (30 % of the dry friction): braking for lights and the "

@@ -112,7 +112,9 @@ def connection(a, ac, b, bc):
 def scenario(net, sc, name=None, variant=None, root="..", path=None):
     """The .ssd text of `net` in configuration `sc`. variant: "traffic" {param: value} replaces traffic parameters;
     "vehicle", "driver" and "adas" {param: (type, value)} replace or add the component's parameters ("adas" only for
-    the model in the loop); "stop", "traffic_multiple", "what" (a comment line), "where" (the start, for the comment). `root` is the repository root
+    the model in the loop); "stop", "traffic_multiple", "what" (a comment line), "where" (the start, for the comment); "traffic_extra" {param:
+    (type, value)} added to the traffic's; "calibration" the vp.fmu's (docs/calibration.md); "connections" more
+    (from, output, to, input); "record" the master's record annotation. `root` is the repository root
     relative to the file, `path` the file's path in the repository (for the comment)."""
     n = NETS[net]
     name = name or f"{net}_{sc}"
@@ -139,6 +141,7 @@ def scenario(net, sc, name=None, variant=None, root="..", path=None):
              '    xmlns:adas="http://adas-cosim.org/SSP/1">',
              f'  <ssd:System name="{name}">',
              '    <ssd:Elements>']
+    traffic += [(p, ty, v) for p, (ty, v) in variant.get("traffic_extra", {}).items()]
     lines += component("traffic", "traffic", traffic, variant.get("traffic_multiple", 10), root)
     lines += component("vehicle", "vehicle", merged(n["vehicle"], variant.get("vehicle", {})), None, root)
     lines += component("driver", "driver", merged([("mode", "String", "model"), ("seed", "Integer", "42"),
@@ -148,7 +151,10 @@ def scenario(net, sc, name=None, variant=None, root="..", path=None):
     if adas == "adas":
         lines += component("adas", "adas", merged([], variant.get("adas", {})), None, root)
     else:
-        lines += component("vp", "vp", [("platform", "String", f"{root}/ecu_apps/sc/{sc}/platform.json")], 1, root)
+        vp = [("platform", "String", f"{root}/ecu_apps/sc/{sc}/platform.json")]
+        if variant.get("calibration"):
+            vp.append(("calibration", "String", variant["calibration"]))
+        lines += component("vp", "vp", vp, 1, root)
     lines += ['    </ssd:Elements>', '    <ssd:Connections>']
     px, py = n["ego_pos"]
     c = [("vehicle", px, "traffic", "ego_x"), ("vehicle", py, "traffic", "ego_y"),
@@ -163,11 +169,13 @@ def scenario(net, sc, name=None, variant=None, root="..", path=None):
     c += [("driver", s, "vehicle", s) for s in ("throttle", "brake", "steer_driver")]
     c += [(src, s, adas, s) for src, s in ADAS_IN]
     c += [(adas, s, dst, s) for s, dst in ADAS_OUT]
+    c += variant.get("connections", [])
     lines += [connection(*x) for x in c]
     lines += ['    </ssd:Connections>', '  </ssd:System>',
               f'  <ssd:DefaultExperiment startTime="0" stopTime="{stop}">',
               '    <ssd:Annotations>',
-              '      <ssc:Annotation type="org.adas-cosim.master"><adas:Master baseStep="2ms"/></ssc:Annotation>',
+              '      <ssc:Annotation type="org.adas-cosim.master"><adas:Master baseStep="2ms"'
+              + (f' record="{variant["record"]}"' if variant.get("record") else "") + '/></ssc:Annotation>',
               '    </ssd:Annotations>', '  </ssd:DefaultExperiment>', '</ssd:SystemStructureDescription>']
     return "\n".join(lines) + "\n"
 
