@@ -63,6 +63,7 @@ add_subdirectory(fip/tools)
 if(TARGET adas_fip)
   add_subdirectory(fip/adapter)
   add_subdirectory(fip/examples)
+  add_subdirectory(fmi_master/replay)
 endif()
 # The tool folders join the build as they arrive; each needs only its own CMakeLists.txt (fip/ is added explicitly).
 foreach(dir traffic sumo_nets vehicle_dyn vp ecu_apps driver)

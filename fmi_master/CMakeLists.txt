@@ -29,7 +29,7 @@ add_library(adas_live STATIC src/allowed_hosts.cpp src/live_server.cpp src/live_
 target_link_libraries(adas_live PUBLIC adas_master civetweb::civetweb PRIVATE pugixml::pugixml nlohmann_json::nlohmann_json)
 
 add_executable(adas-cosim cli/main.cpp cli/sweep.cpp cli/child_process.cpp cli/job_runner.cpp cli/report.cpp cli/live.cpp
-  cli/temp_root.cpp cli/scenario.cpp cli/test_command.cpp)
+  cli/temp_root.cpp cli/scenario.cpp cli/test_command.cpp cli/resim.cpp)
 # adas_road_network and adas_sumo_config read .net.xml and .sumocfg files without ODE or SUMO (the scenario command).
 target_link_libraries(adas-cosim PRIVATE adas_master adas_live adas_road_network adas_sumo_config CLI11::CLI11
   nlohmann_json::nlohmann_json pugixml::pugixml)

@@ -71,6 +71,7 @@ add_library(adas_vp STATIC
   src/cpu.cpp
   src/can_bus.cpp
   src/can_controller.cpp
+  src/can_log.cpp
   src/dbc.cpp
   src/elf_loader.cpp
   src/event_queue.cpp

@@ -24,6 +24,7 @@
 #include "live.h"
 #include "progress_bar.h"
 #include "report.h"
+#include "resim.h"
 #include "scenario.h"
 #include "sweep.h"
 #include "test_command.h"
@@ -265,6 +266,8 @@ int main(int argc, char** argv)
     auto* report = adas::cli::add_report_command(app, rp);
     adas::cli::test_args ta;
     auto* test = adas::cli::add_test_command(app, ta);
+    adas::cli::resim_args rs;
+    auto* resim = adas::cli::add_resim_command(app, rs);
 
     // `--live a.ssd`: the port is optional, so give the default port before CLI11 reads the file name as one.
     const auto args = adas::cli::live_port_default(argc, argv);
@@ -281,6 +284,7 @@ int main(int argc, char** argv)
         if (*inspect) return inspect_command(fmu_path);
         if (*report) return adas::cli::report_command(rp);
         if (*test) return adas::cli::test_command(ta);
+        if (*resim) return adas::cli::resim_command(rs);
     } catch (const std::exception& e) {
         std::cerr << "adas-cosim: error: " << e.what() << adas::resource_hint(e.what()) << "\n";
         return g_cancel.load() ? 130 : 1;

@@ -13,7 +13,7 @@ add_test(NAME catalogue_up_to_date
 set_tests_properties(catalogue_up_to_date PROPERTIES LABELS testing)
 
 if(TARGET adas-cosim AND TARGET traffic_fmu AND TARGET vehicle_fmu AND TARGET driver_fmu AND TARGET vp_fmu
-   AND TARGET adas_fmu)
+   AND TARGET adas_fmu AND TARGET replay_fmu)
   add_test(NAME adas_cosim_test
            COMMAND ${ADAS_TESTING_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_adas_cosim_test.py
                    --cosim $<TARGET_FILE:adas-cosim>)
@@ -22,6 +22,9 @@ if(TARGET adas-cosim AND TARGET traffic_fmu AND TARGET vehicle_fmu AND TARGET dr
            COMMAND ${ADAS_TESTING_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_broken_firmware.py
                    --cosim $<TARGET_FILE:adas-cosim>)
   set_tests_properties(broken_firmware PROPERTIES LABELS testing TIMEOUT 900 PROCESSORS 2)
+  add_test(NAME resim
+           COMMAND ${ADAS_TESTING_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_resim.py --cosim $<TARGET_FILE:adas-cosim>)
+  set_tests_properties(resim PROPERTIES LABELS testing TIMEOUT 600)
   # The catalogue in CI: its shortest entries, as MiL and SCD, through adas-cosim test (the whole catalogue:
   # `adas-cosim test -j 2`, docs/testing.md).
   add_test(NAME catalogue_short

@@ -94,7 +94,7 @@ TEST(VpFmu, ModelDescriptionListsTheSignalsOfTheDbc)
     EXPECT_EQ(vars["engine_rpm"].second, "Real");
     EXPECT_EQ(vars["fwd_lka_mode"].second, "Integer");
     for (const char* p : {"platform", "quantum", "threads", "strategy", "dbc", "can_bus", "stats_file", "can_trace",
-                          "calibration", "load_period"})
+                          "calibration", "can_replay", "load_period"})
         EXPECT_EQ(vars[p].first, "parameter") << p;
     // The live view's vECU load: locals (never connected, not in results.csv by default), eight slots.
     for (int i = 1; i <= 8; ++i)
@@ -103,7 +103,7 @@ TEST(VpFmu, ModelDescriptionListsTheSignalsOfTheDbc)
             EXPECT_EQ(vars[n].first, "local") << n;
             EXPECT_EQ(vars[n].second, "Real") << n;
         }
-    EXPECT_EQ(vars.size(), signals + 10 + 16);
+    EXPECT_EQ(vars.size(), signals + 11 + 16);
 }
 
 TEST(VpFmu, ToolPrintsTheVariableListOfADbc)

@@ -75,8 +75,16 @@ void residual_bus::deliver(sim_time t)
     received_.erase(received_.begin(), received_.begin() + static_cast<std::ptrdiff_t>(used));
 }
 
+std::set<std::pair<std::uint32_t, bool>> residual_bus::sent_messages() const
+{
+    std::set<std::pair<std::uint32_t, bool>> out;
+    for (const auto& tx : tx_) out.insert({db_.messages[tx.message].id, db_.messages[tx.message].extended});
+    return out;
+}
+
 void residual_bus::send_due(sim_time t)
 {
+    if (!sending_) return;
     for (auto& tx : tx_) {
         const auto& m = db_.messages[tx.message];
         const auto cycle = m.cycle_time.count();

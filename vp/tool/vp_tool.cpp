@@ -25,6 +25,7 @@
 
 #include "adas/fip/tool.h"
 #include "adas/vp/can.h"
+#include "adas/vp/can_log.h"
 #include "adas/vp/dbc.h"
 #include "adas/vp/platform.h"
 #include "adas/vp/residual_bus.h"
@@ -92,6 +93,7 @@ struct parameters {
     std::string stats_file;
     std::string can_trace;
     std::string calibration;
+    std::string can_replay;
     double load_period = 0;
 };
 
@@ -128,6 +130,10 @@ json variable_list(const vp::dbc::database& db)
                     {"declared_type", "adas.Calibration"},
                     {"description", "calibrate the firmware (docs/calibration.md): NAME=VALUE or VECU.NAME=VALUE pairs "
                                     "separated by spaces or semicolons, added to the platform file's"}});
+    vars.push_back(json{{"name", "can_replay"}, {"type", "String"}, {"causality", "parameter"}, {"start", p.can_replay},
+                    {"declared_type", "adas.Path"},
+                    {"description", "a candump log to replay onto the bus instead of the residual bus's own frames "
+                                    "(its messages' frames, at their recorded times; docs/resim.md); empty: none"}});
     vars.push_back(json{{"name", "load_period"}, {"type", "Real"}, {"causality", "parameter"}, {"start", p.load_period},
                     {"unit", "s"},
                     {"description", "wall seconds over which ecuN_mips and ecuN_idle are measured; 0 never (adas-cosim "
@@ -250,6 +256,7 @@ public:
         v.bind("stats_file", p_.stats_file).parameter();
         v.bind("can_trace", p_.can_trace).parameter();
         v.bind("calibration", p_.calibration).parameter();
+        v.bind("can_replay", p_.can_replay).parameter();
         v.bind("load_period", p_.load_period).parameter().unit("s");
         for (std::size_t i = 0; i < load_slots; ++i) {
             v.bind(load_name(i, "mips"), load_[i].mips).local();
@@ -337,9 +344,23 @@ public:
             if (!trace.empty()) own_bus_->trace_to(trace);
         }
         bus_->attach(*rbs_);
+        player_.reset();
+        if (!p_.can_replay.empty()) {
+            const fs::path log = resolve_input(p_.can_replay, resources_, "can_replay");
+            player_ = std::make_unique<vp::can_log_player>(vp::read_candump(log, bus_->name()), rbs_->sent_messages(),
+                                                           *bus_, platform_->quantum());
+            if (player_->total() == 0)
+                throw error(log.string() + ": no frame of the residual bus's messages on " + bus_->name() + " to replay");
+            rbs_->set_sending(false);
+            bus_->attach(*player_);
+            player_->release_before(sim_time{platform_->quantum()});
+            log_info("replaying " + std::to_string(player_->total()) + " frames of " + log.string() + " on " +
+                     bus_->name() + " instead of the residual bus's");
+        }
         // The platform exchanges its buses before the boundary hooks (platform.h): the residual bus follows.
         platform_->on_quantum_boundary([this](sim_time b) {
             if (own_bus_) own_bus_->exchange(b);
+            if (player_) player_->release_before(b + platform_->quantum());
             rbs_->deliver(b);
             // The frames due at the step's end carry the next step's inputs (sent in step()).
             if (b < step_end_) rbs_->send_due(b);
@@ -492,6 +513,7 @@ private:
     parameters p_;
     fs::path resources_;
     fs::path stats_path_; // stats_file, else vp_stats.json in the run's folder, else none
+    std::unique_ptr<vp::can_log_player> player_; // can_replay
     sim_time start_{};
     sim_time step_end_{};
     bool stopped_reported_ = false;

@@ -16,6 +16,7 @@
 /// stamped t carry the FMI inputs of time t.
 #include <cstdint>
 #include <optional>
+#include <set>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -74,8 +75,12 @@ public:
     }
     /// Makes received frames with delivery time ≤ t visible.
     void deliver(sim_time t);
-    /// Queues the input messages due at t, stamped t.
+    /// Queues the input messages due at t, stamped t (nothing while sending is off).
     void send_due(sim_time t);
+    /// Off: the residual bus only listens; a CAN log replay sends its frames instead (can_log.h).
+    void set_sending(bool on) { sending_ = on; }
+    /// The (identifier, extended) of every message it sends.
+    std::set<std::pair<std::uint32_t, bool>> sent_messages() const;
 
     /// Counters.
     const residual_bus_stats& stats() const { return stats_; }
@@ -108,6 +113,7 @@ private:
     std::vector<std::vector<std::size_t>> rx_values_; // per db_ message: its endpoint indices (outputs only)
     std::vector<can_tx_request> requests_;
     std::vector<rx_frame> received_;
+    bool sending_ = true;
     residual_bus_stats stats_;
 };
 
