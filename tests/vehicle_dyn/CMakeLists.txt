@@ -57,3 +57,12 @@ if(TARGET vehicle_fmu AND TARGET adas-cosim)
     add_dependencies(test_vehicle_fmu traffic_fmu sumo_nets)
   endif()
 endif()
+
+# Standard manoeuvres (docs/manoeuvres.md): bench_manoeuvres' figures checked against the single-track model and the
+# expected outcomes (the speed of the bench is not checked).
+find_program(ADAS_VEHICLE_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(ADAS_VEHICLE_PYTHON3 AND ADAS_BUILD_BENCH AND TARGET adas_vehicle)  # bench/ is added after tests/
+  add_test(NAME vehicle_manoeuvres
+           COMMAND ${ADAS_VEHICLE_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_manoeuvres.py --bench $<TARGET_FILE:bench_manoeuvres>)
+  set_tests_properties(vehicle_manoeuvres PROPERTIES LABELS vehicle TIMEOUT 120)
+endif()
