@@ -40,7 +40,7 @@ adas_fuzz_target(dbc SOURCES ${src}/vp/src/dbc.cpp INCLUDES ${src}/vp/include)
 adas_fuzz_target(elf SOURCES ${src}/vp/src/elf_loader.cpp INCLUDES ${src}/vp/include)
 # platform_config.h includes the vECU's headers (SystemC); the parser itself calls no SystemC code.
 pkg_check_modules(SYSTEMC REQUIRED IMPORTED_TARGET systemc>=2.3)
-adas_fuzz_target(platform_json SOURCES ${src}/vp/src/platform_config.cpp ${src}/vp/src/sc_main_stub.cpp
+adas_fuzz_target(platform_json SOURCES ${src}/vp/src/platform_config.cpp ${src}/vp/src/calibration.cpp ${src}/vp/src/elf_loader.cpp ${src}/vp/src/sc_main_stub.cpp
   sync_strategy_names.cpp
   INCLUDES ${src}/vp/include LIBRARIES PkgConfig::SYSTEMC nlohmann_json::nlohmann_json)
 target_compile_definitions(fuzz_platform_json PRIVATE SC_CPLUSPLUS=201703L)

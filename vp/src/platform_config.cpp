@@ -406,7 +406,8 @@ platform_config single_vecu_platform(const std::filesystem::path& elf)
 
 void add_calibration(platform_config& cfg, const std::string& list)
 {
-    for (const auto& [vecu, values] : parse_calibration_list(list)) {
+    for (const auto& [vecu_name, values] : parse_calibration_list(list)) {
+        const std::string vecu = vecu_name; // (a structured binding cannot be captured by the lambdas below)
         if (!vecu.empty()) {
             auto it = std::find_if(cfg.vecus.begin(), cfg.vecus.end(), [&](const vecu_config& v) { return v.name == vecu; });
             if (it == cfg.vecus.end()) {
@@ -418,7 +419,8 @@ void add_calibration(platform_config& cfg, const std::string& list)
             continue;
         }
         // Unqualified: every vECU whose firmware declares the parameter.
-        for (const auto& [name, value] : values) {
+        for (const auto& [param, value] : values) {
+            const std::string name = param;
             bool any = false;
             for (auto& v : cfg.vecus) {
                 const auto table = read_calibration(load_elf(v.firmware));
