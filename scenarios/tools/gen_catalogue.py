@@ -38,6 +38,23 @@ ENTRIES = {
         "vehicle": {"start_pos": (R, "300"), "precipitation": (R, "10")},
         "driver": dict(HANDS_OFF, max_accel=(R, "3.0"), speed_factor=(R, "0.75")),
         "stop": "100", "where": "the country road (main_e0, 300 m in, from standstill)"}),
+    "crosswind": ("country", "A crosswind gust of 3 kN from the right for 3 s at 80 km/h (docs/vehicle.md "
+                             "\"Disturbances\"), the driver's hands off: LKA holds the lane.", {
+        "vehicle": {"wind_gust": (R, "-3000"), "wind_gust_start": (R, "12"), "wind_gust_duration": (R, "3")},
+        "driver": dict(HANDS_OFF, max_accel=(R, "3.0"), speed_factor=(R, "0.8")), "stop": "25",
+        "where": "the country road (main_e0, 20 m in, from standstill)"}),
+    "road_camber": ("country", "A road falling 4 % to the right (road camber 0.04 rad), the driver's hands off: "
+                               "LKA counter-steers the drift.", {
+        "vehicle": {"road_camber": (R, "0.04")},
+        "driver": dict(HANDS_OFF, max_accel=(R, "3.0"), speed_factor=(R, "0.8")), "stop": "25",
+        "where": "the country road (main_e0, 20 m in, from standstill)"}),
+    "split_friction": ("country", "Braking to a stop from 80 km/h with ice under the left wheels (friction 0.2 of "
+                                  "the right's) from 12 s, no other traffic, the driver's hands off: LKA holds the lane against the yaw.", {
+        "vehicle": {"split_friction_left": (R, "0.2"), "split_friction_start": (R, "12")},
+        "driver": dict(HANDS_OFF, max_accel=(R, "3.0"), speed_factor=(R, "0.8"), manoeuvres=(S, "brake.man")),
+        # no background traffic: a follower of an ego stopping hard on the open road runs into it (SUMO's drivers
+        # do not expect a full stop there), which is not what this drive tests
+        "traffic": {"scale": "0"}, "stop": "30", "where": "the country road (main_e0, 20 m in, from standstill)"}),
     "city_route": ("city", "A city route with three junction turns, lights and traffic, the driver in route mode, the "
                            "ATC calibrated for the city (up at 2300, down at 1100 1/min): 1st to 4th gear and back.", {
         "traffic_extra": {"ego_route": (S, CITY_ROUTE)},

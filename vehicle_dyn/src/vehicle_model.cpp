@@ -280,7 +280,8 @@ std::optional<std::string> vehicle_model::step(const vehicle_controls& in, doubl
         const vec3 vc = v + w.cross(contact_point[i] - p);
         vx[i] = vc.dot(fwd[i]);
         vy[i] = vc.dot(lat[i]);
-        mu[i] = tyre_.mu_at_load(surface_mu(), fz[i]);
+        const double side = (i == front_left || i == rear_left) ? disturbance_.friction_left : disturbance_.friction_right;
+        mu[i] = tyre_.mu_at_load(surface_mu() * side, fz[i]);
         const tyre_force tf = tyre_.force(tyre_.slip(ws.omega_rad_s, vx[i], vy[i]), fz[i], mu[i]);
         f0[i] = tf.fx_n;
         k_omega[i] = tf.dfx_dkappa_n * r / std::max(std::abs(vx[i]), spec_.tyre.low_speed_m_s);
@@ -333,6 +334,7 @@ std::optional<std::string> vehicle_model::step(const vehicle_controls& in, doubl
         const vec3 drag = -0.5 * air_density_kg_m3 * spec_.drag_coefficient * spec_.frontal_area_m2 * vh.norm() * vh;
         dBodyAddForce(body, drag.x(), drag.y(), drag.z());
     }
+    if (disturbance_.lateral_force_n != 0) dBodyAddRelForce(body, 0, disturbance_.lateral_force_n, 0);
 
     dWorldStep(ode_world_->world, dt);
 

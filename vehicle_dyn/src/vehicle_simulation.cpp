@@ -46,6 +46,17 @@ vehicle_simulation::vehicle_simulation(const simulation_config& config, std::fun
     if (!(config_.surface_friction > 0) || config_.surface_friction > 2)
         throw adas::error("surface_friction " + std::to_string(config_.surface_friction) +
                           " is out of range (use a factor > 0 and <= 2; 1 is dry asphalt)");
+    if (!(config_.split_friction_left > 0) || config_.split_friction_left > 2 || !(config_.split_friction_right > 0) ||
+        config_.split_friction_right > 2)
+        throw adas::error("split_friction_left/right " + std::to_string(config_.split_friction_left) + "/" +
+                          std::to_string(config_.split_friction_right) + " are out of range (factors > 0 and <= 2; 1: none)");
+    if (std::abs(config_.road_camber_rad) > 0.2)
+        throw adas::error("road_camber " + std::to_string(config_.road_camber_rad) + " rad is out of range (|θ| <= 0.2 rad)");
+    if (config_.wind_gust_duration_s < 0 || config_.split_friction_duration_s < 0)
+        throw adas::error("wind_gust_duration and split_friction_duration must not be negative");
+    disturbances_.camber_force_n = -spec_.mass_kg * 9.81 * std::sin(config_.road_camber_rad);
+    disturbances_.any = config_.wind_gust_n != 0 || config_.road_camber_rad != 0 || config_.split_friction_left != 1 ||
+                        config_.split_friction_right != 1;
     if (!config_.net.empty()) {
         net_file_ = resolve_net_file(config_.net, config_.search_dirs);
         network_ = std::make_unique<road_network>(road_network::load(net_file_, spec_.sumo_vclass));
@@ -94,6 +105,28 @@ void vehicle_simulation::step(sim_duration h)
 
 void vehicle_simulation::sub_step(double dt_s)
 {
+    const config_disturbances& d = disturbances_;
+    if (d.any) {
+        const double t = sub_time_s_;
+        vehicle_model::disturbance now;
+        now.lateral_force_n = d.camber_force_n;
+        if (config_.wind_gust_n != 0 && config_.wind_gust_duration_s > 0 && t >= config_.wind_gust_start_s &&
+            t < config_.wind_gust_start_s + config_.wind_gust_duration_s) {
+            const double u = (t - config_.wind_gust_start_s) / config_.wind_gust_duration_s; // 0..1
+            const double edge = 0.25;
+            const double shape = u < edge ? 0.5 - 0.5 * std::cos(3.14159265358979323846 * u / edge)
+                                 : u > 1 - edge ? 0.5 - 0.5 * std::cos(3.14159265358979323846 * (1 - u) / edge)
+                                                : 1.0;
+            now.lateral_force_n += config_.wind_gust_n * shape;
+        }
+        if (t >= config_.split_friction_start_s &&
+            (config_.split_friction_duration_s <= 0 || t < config_.split_friction_start_s + config_.split_friction_duration_s)) {
+            now.friction_left = config_.split_friction_left;
+            now.friction_right = config_.split_friction_right;
+        }
+        model_->set_disturbance(now);
+    }
+    sub_time_s_ += dt_s;
     vehicle_controls c;
     c.throttle = inputs_.throttle;
     c.brake = inputs_.brake;

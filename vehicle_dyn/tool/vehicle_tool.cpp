@@ -40,6 +40,14 @@ public:
         v.bind("visibility", visibility_).parameter().on_set(reweather).unit("m").description("the lane camera sees no farther");
         v.bind("surface_friction", surface_friction_).parameter().on_set(rebuild).description("road surface relative to dry asphalt");
         v.bind("sub_step", sub_step_).parameter().on_set(rebuild).unit("s").description("internal step inside each FMU step");
+        v.bind("wind_gust", dist_.wind_gust_n).parameter().on_set(rebuild).unit("N");
+        v.bind("wind_gust_start", dist_.wind_gust_start_s).parameter().on_set(rebuild).unit("s");
+        v.bind("wind_gust_duration", dist_.wind_gust_duration_s).parameter().on_set(rebuild).unit("s");
+        v.bind("road_camber", dist_.road_camber_rad).parameter().on_set(rebuild).unit("rad");
+        v.bind("split_friction_left", dist_.split_friction_left).parameter().on_set(rebuild);
+        v.bind("split_friction_right", dist_.split_friction_right).parameter().on_set(rebuild);
+        v.bind("split_friction_start", dist_.split_friction_start_s).parameter().on_set(rebuild).unit("s");
+        v.bind("split_friction_duration", dist_.split_friction_duration_s).parameter().on_set(rebuild).unit("s");
         // inputs
         v.bind("throttle", in_.throttle).input();
         v.bind("brake", in_.brake).input();
@@ -121,6 +129,7 @@ private:
         visibility_ = 1000;
         surface_friction_ = 1;
         sub_step_ = 0.001;
+        dist_ = veh::simulation_config{};
         in_ = {};
         gear_cmd_ = 0;
         gear_cmd_given_ = false;
@@ -129,7 +138,7 @@ private:
 
     void build()
     {
-        veh::simulation_config c;
+        veh::simulation_config c = dist_; // the disturbances; the rest below
         c.vehicle = vehicle_;
         c.net = net_;
         c.start_edge = start_edge_;
@@ -167,6 +176,7 @@ private:
     std::int32_t start_lane_ = 0, start_gear_ = 0;
     double start_pos_ = 10, start_x_ = 0, start_y_ = 0, start_yaw_ = 0, start_speed_ = 0;
     double precipitation_ = 0, visibility_ = 1000, surface_friction_ = 1, sub_step_ = 0.001;
+    veh::simulation_config dist_; ///< only its disturbance fields are used (wind_gust_n … split_friction_duration_s)
     // inputs
     veh::simulation_inputs in_;
     std::int32_t gear_cmd_ = 0;

@@ -65,6 +65,13 @@ public:
     void place(const pose2& pose, double speed_m_s, int gear);
     /// Friction coefficient of the surface relative to the tyre's dry value (surface × weather) [-].
     void set_surface_friction(double factor) { surface_friction_ = factor; }
+    /// Disturbances from outside the vehicle (docs/vehicle.md "Disturbances"), held until changed.
+    struct disturbance {
+        double lateral_force_n = 0;  ///< at the CG along the body's y axis (left positive): crosswind, road camber
+        double friction_left = 1;    ///< factor on the left wheels' surface friction (split friction)
+        double friction_right = 1;   ///< factor on the right wheels'
+    };
+    void set_disturbance(const disturbance& d) { disturbance_ = d; }
 
     /// Advances by dt [s]. Returns a message to log when a gear command is newly rejected.
     std::optional<std::string> step(const vehicle_controls& controls, double dt_s);
@@ -124,6 +131,7 @@ private:
     launch_clutch launch_;
     std::array<wheel_state, 4> wheels_{};
     double surface_friction_ = 1.0;
+    disturbance disturbance_;
     double steer_rad_ = 0;
     double engine_rad_s_ = 0;
     double engine_torque_nm_ = 0;

@@ -31,6 +31,15 @@ struct simulation_config {
     weather conditions;            ///< precipitation → friction, visibility → camera range
     double surface_friction = 1.0; ///< road surface relative to dry asphalt (e.g. 0.6 gravel, 0.3 snow)
     sim_duration sub_step = std::chrono::milliseconds(1); ///< internal step inside each communication step
+    // Disturbances (docs/vehicle.md "Disturbances"); all off by default.
+    double wind_gust_n = 0;            ///< crosswind gust: peak lateral force at the CG, left positive [N] ...
+    double wind_gust_start_s = 0;      ///< ... from this time ...
+    double wind_gust_duration_s = 0;   ///< ... for this long, rising and falling as 1 − cos over a quarter each [s]
+    double road_camber_rad = 0;        ///< cross slope, positive: the road falls to the right (m·g·sin θ pushes right)
+    double split_friction_left = 1;    ///< factor on the left wheels' friction ...
+    double split_friction_right = 1;   ///< ... and on the right wheels' ...
+    double split_friction_start_s = 0; ///< ... from this time ...
+    double split_friction_duration_s = 0; ///< ... for this long (0: to the end) [s]
     std::vector<std::filesystem::path> search_dirs; ///< also searched for presets and relative net paths (the FMU's resources/)
 };
 
@@ -106,6 +115,11 @@ private:
     simulation_inputs inputs_;
     simulation_outputs outputs_;
     sim_duration elapsed_{0};
+    double sub_time_s_ = 0; ///< time at the start of the next sub-step (disturbances)
+    struct config_disturbances {
+        bool any = false;          ///< some disturbance is set (else the model is left alone: bit-identical runs)
+        double camber_force_n = 0; ///< −m·g·sin(road_camber)
+    } disturbances_;
 };
 
 /// Finds a net: an existing path; else relative to `search_dirs`; else a name `<n>` → build/sumo_nets/<n>/<n>.net.xml.
