@@ -176,9 +176,12 @@ json lane_change(const std::string& name, double friction, double v)
     double worst = -1e9, worst_x = 0, max_ay = 0, max_yaw_error = 0;
     bool passed = true;
     double integral = 0;
-    for (double t = 0; t < 12; t += to_seconds(step)) {
+    json path = json::array();
+    int k = 0;
+    for (double t = 0; t < 12; t += to_seconds(step), ++k) {
         const auto& o = sim.outputs();
         if (o.x_m > 130) break;
+        if (k % 25 == 0) path.push_back({o.x_m, o.y_m}); // every 50 ms
         // Pure pursuit on the centre line, look-ahead 0.3 s (at least 4 m), from the front axle.
         const double fx = o.x_m + s.cg_to_front_axle_m * std::cos(o.yaw_rad), fy = o.y_m + s.cg_to_front_axle_m * std::sin(o.yaw_rad);
         const double look = std::max(4.0, 0.3 * std::abs(o.speed_m_s));
@@ -208,7 +211,7 @@ json lane_change(const std::string& name, double friction, double v)
     }
     return {{"speed_m_s", v}, {"surface_friction", friction}, {"passed", passed},
             {"worst_margin_m", -worst}, {"worst_at_x_m", worst_x}, {"max_lateral_accel_m_s2", max_ay},
-            {"max_heading_rad", max_yaw_error}};
+            {"max_heading_rad", max_yaw_error}, {"path_xy_m", path}};
 }
 
 json braking(const std::string& name, double precipitation)
