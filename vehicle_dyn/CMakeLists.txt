@@ -30,7 +30,8 @@ add_library(adas_vehicle STATIC
   src/road_geometry.cpp
   src/lane_sensor.cpp
   src/vehicle_model.cpp
-  src/vehicle_simulation.cpp)
+  src/vehicle_simulation.cpp
+  src/trajectory.cpp)
 target_include_directories(adas_vehicle PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(adas_vehicle
   PUBLIC adas_core adas_road_network PkgConfig::ODE Eigen3::Eigen

@@ -2,6 +2,7 @@
 
 #include <sys/wait.h>
 
+#include <array>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -12,6 +13,7 @@
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
+#include <pugixml.hpp>
 
 #include "adas/core/error.h"
 #include "child_process.h"
@@ -74,17 +76,30 @@ double last_time(const fs::path& csv)
     return std::strtod(last.c_str(), nullptr);
 }
 
-std::string component_xml(const std::string& name, const fs::path& fmu, const std::vector<std::pair<std::string, std::string>>& strings)
+/// A component with start values: (name, value) Strings, and (name, SSP type, value) of other types.
+std::string component_xml(const std::string& name, const fs::path& fmu, const std::vector<std::pair<std::string, std::string>>& strings,
+                          const std::vector<std::array<std::string, 3>>& typed = {})
 {
     std::string x = "      <ssd:Component name=\"" + name + "\" source=\"" + fmu.string() + "\">\n";
-    if (!strings.empty()) {
+    if (!strings.empty() || !typed.empty()) {
         x += "        <ssd:ParameterBindings><ssd:ParameterBinding><ssd:ParameterValues>\n"
              "          <ssv:ParameterSet version=\"1.0\" name=\"" + name + "\"><ssv:Parameters>\n";
         for (const auto& [p, v] : strings)
             x += "            <ssv:Parameter name=\"" + p + "\"><ssv:String value=\"" + v + "\"/></ssv:Parameter>\n";
+        for (const auto& [p, type, v] : typed)
+            x += "            <ssv:Parameter name=\"" + p + "\"><ssv:" + type + " value=\"" + v + "\"/></ssv:Parameter>\n";
         x += "          </ssv:Parameters></ssv:ParameterSet>\n        </ssd:ParameterValues></ssd:ParameterBinding></ssd:ParameterBindings>\n";
     }
     return x + "      </ssd:Component>\n";
+}
+
+double last_fcd_time(const fs::path& file)
+{
+    pugi::xml_document doc;
+    if (!doc.load_file(file.c_str())) throw error(file.string() + ": not readable XML");
+    double t = 0;
+    for (auto ts : doc.child("fcd-export").children("timestep")) t = ts.attribute("time").as_double();
+    return t;
 }
 
 /// One compared output: how the recomputed values differ from the recorded ones.
@@ -118,6 +133,11 @@ CLI::App* add_resim_command(CLI::App& app, resim_args& a)
                                           "recording's can0.log) onto the ECUs' bus instead of the recorded signals")
         ->check(CLI::ExistingFile);
     r->add_flag("--can", a.can, "CAN log replay of the recording's can0.log (a firmware configuration only)");
+    r->add_flag("--trajectory", a.trajectory, "Trajectory replay: the recording is an ego trajectory (a run's results.csv, "
+                                              "a time,x,y,yaw,speed CSV or SUMO FCD output) the vehicle follows exactly on --net");
+    r->add_option("--net", a.net, "With --trajectory: the SUMO net (.net.xml, or country, city)");
+    r->add_option("--vehicle", a.vehicle, "With --trajectory: the vehicle preset or file (default car)");
+    r->add_option("--trajectory-vehicle", a.trajectory_vehicle, "With --trajectory and FCD: the vehicle id (default ego)");
     r->footer("Writes resim.ssd, results.csv (the re-simulation), resim.csv (recorded, recomputed and their "
               "difference per output), resim.json and resim.md (docs/resim.md).");
     return r;
@@ -128,17 +148,24 @@ int resim_command(const resim_args& a)
     fs::path csv = fs::absolute(a.recording);
     if (fs::is_directory(csv)) csv /= "results.csv";
     if (!fs::is_regular_file(csv)) throw error(csv.string() + ": not found (give a run's folder or its results.csv)");
-    const std::string recorded = recorded_adas_component(csv);
-    const std::string sc = !a.sc.empty() ? a.sc : recorded == "adas" ? "adas" : "scd";
+    const bool fcd = first_line(csv).rfind("<", 0) == 0 || first_line(csv).find("<?xml") != std::string::npos;
+    if (a.trajectory && a.net.empty()) throw error("--trajectory needs --net (the SUMO net the trajectory was driven on)");
+    // What the recording holds of the ADAS outputs: with a trajectory there may be none (a CSV, FCD).
+    std::string recorded;
+    if (!a.trajectory) recorded = recorded_adas_component(csv);
+    else if (!fcd)
+        for (const auto& h : split(first_line(csv)))
+            if (h.size() > 11 && h.compare(h.size() - 11, 11, ".steer_adas") == 0) recorded = h.substr(0, h.size() - 11);
+    const std::string sc = !a.sc.empty() ? a.sc : (recorded == "adas" || (a.trajectory && recorded.empty())) ? "adas" : "scd";
     const fs::path out = fs::absolute(a.out.empty() ? csv.parent_path() / ("resim-" + sc) : fs::path(a.out)).lexically_normal();
     const fs::path fmus = a.fmu_dir.empty() ? fs::path(ADAS_DEFAULT_FMU_DIR) : fs::absolute(a.fmu_dir);
     std::error_code ec;
     fs::create_directories(out, ec);
     if (ec) throw error("cannot create " + out.string() + ": " + ec.message());
-    for (const char* f : {"replay.fmu", "adas.fmu", "vp.fmu"})
+    for (const char* f : {"replay.fmu", "adas.fmu", "vp.fmu", "vehicle.fmu"})
         if (!fs::is_regular_file(fmus / f)) throw error((fmus / f).string() + " not found (build the FMUs, or give --fmu-dir)");
     if (!a.platform.empty() && sc == "adas") throw error("--platform goes with a firmware configuration (--sc sca … scd)");
-    const double stop = last_time(csv);
+    const double stop = fcd ? last_fcd_time(csv) : last_time(csv);
 
     // The re-simulation: replay.fmu → the ADAS component, or the CAN log → vp.fmu.
     const std::string target = sc == "adas" ? "adas" : "vp";
@@ -156,20 +183,46 @@ int resim_command(const resim_args& a)
                     "    xmlns:ssc=\"http://ssp-standard.org/SSP1/SystemStructureCommon\"\n"
                     "    xmlns:ssv=\"http://ssp-standard.org/SSP1/SystemStructureParameterValues\"\n"
                     "    xmlns:adas=\"http://adas-cosim.org/SSP/1\">\n  <ssd:System name=\"resim_" + sc + "\">\n    <ssd:Elements>\n";
-    if (can_log.empty()) x += component_xml("replay", fmus / "replay.fmu", {{"recording", csv.string()}, {"adas", recorded}});
+    // A run's results.csv as the trajectory also gives the driver's inputs (replay.fmu); a bare trajectory does not.
+    const bool driver_replay = a.trajectory && !recorded.empty();
+    if (a.trajectory) {
+        x += component_xml("vehicle", fmus / "vehicle.fmu",
+                           {{"vehicle", a.vehicle}, {"net", a.net}, {"trajectory", csv.string()},
+                            {"trajectory_vehicle", a.trajectory_vehicle}});
+        if (driver_replay) x += component_xml("replay", fmus / "replay.fmu", {{"recording", csv.string()}, {"adas", recorded}});
+    } else if (can_log.empty()) {
+        x += component_xml("replay", fmus / "replay.fmu", {{"recording", csv.string()}, {"adas", recorded}});
+    }
+    // With a trajectory nobody drives: the LKA keeps the lane centre (mode 1), a light throttle starts the ATC.
+    const std::vector<std::array<std::string, 3>> driver_constants =
+        a.trajectory && !driver_replay ? std::vector<std::array<std::string, 3>>{{"throttle", "Real", "0.2"}, {"lka_mode", "Integer", "1"},
+                                                              {"lane_select", "Integer", "0"}}
+                     : std::vector<std::array<std::string, 3>>{};
     if (target == "adas") {
-        x += component_xml("adas", fmus / "adas.fmu", {});
+        x += component_xml("adas", fmus / "adas.fmu", {}, driver_constants);
     } else {
         const fs::path platform = a.platform.empty() ? fs::path(ADAS_SC_DIR) / sc / "platform.json" : fs::absolute(a.platform);
         std::vector<std::pair<std::string, std::string>> vp{{"platform", platform.string()}};
         if (!can_log.empty()) vp.push_back({"can_replay", can_log.string()});
-        x += component_xml("vp", fmus / "vp.fmu", vp);
+        x += component_xml("vp", fmus / "vp.fmu", vp, driver_constants);
     }
     x += "    </ssd:Elements>\n    <ssd:Connections>\n";
-    if (can_log.empty())
-        for (const char* s : adas_inputs)
-            x += std::string("      <ssd:Connection startElement=\"replay\" startConnector=\"") + s + "\" endElement=\"" +
-                 target + "\" endConnector=\"" + s + "\"/>\n";
+    auto connect = [&](const std::string& from, const std::string& out_var, const std::string& to, const std::string& in_var) {
+        x += "      <ssd:Connection startElement=\"" + from + "\" startConnector=\"" + out_var + "\" endElement=\"" + to +
+             "\" endConnector=\"" + in_var + "\"/>\n";
+    };
+    if (a.trajectory) {
+        // The camera's and the powertrain's signals from the vehicle on the trajectory; the ATC's gear back to it
+        // (it sets the engine speed); the driver's inputs as constants (below).
+        for (const char* s : adas_inputs) {
+            const bool from_driver = std::string(s) == "throttle" || std::string(s) == "lka_mode" || std::string(s) == "lane_select";
+            if (!from_driver) connect("vehicle", s, target, s);
+            else if (driver_replay) connect("replay", s, target, s);
+        }
+        connect(target, "gear_cmd", "vehicle", "gear_cmd");
+    } else if (can_log.empty()) {
+        for (const char* s : adas_inputs) connect("replay", s, target, s);
+    }
     x += "    </ssd:Connections>\n  </ssd:System>\n  <ssd:DefaultExperiment startTime=\"0\" stopTime=\"" + number(stop) +
          "\">\n    <ssd:Annotations>\n      <ssc:Annotation type=\"org.adas-cosim.master\"><adas:Master baseStep=\"2ms\"/>"
          "</ssc:Annotation>\n    </ssd:Annotations>\n  </ssd:DefaultExperiment>\n</ssd:SystemStructureDescription>\n";
@@ -187,6 +240,49 @@ int resim_command(const resim_args& a)
         std::cerr << "adas-cosim resim: the re-simulation failed (exit code " << code << "): " << last_line(out / "resim.log")
                   << " (" << (out / "resim.log").string() << ")\n";
         return 1;
+    }
+
+    if (recorded.empty()) {
+        // A trajectory without recorded ADAS outputs (a CSV, FCD): what the functions computed along it.
+        std::ifstream in(out / "results.csv");
+        std::string line;
+        std::getline(in, line);
+        const auto head = split(line);
+        auto col = [&](const std::string& n) {
+            for (std::size_t i = 0; i < head.size(); ++i)
+                if (head[i] == n) return i;
+            throw error((out / "results.csv").string() + ": no column " + n);
+        };
+        const auto steer = col(target + ".steer_adas"), active = col(target + ".adas_steer_active"),
+                   gear = col("vehicle.gear");
+        double max_steer = 0;
+        std::size_t rows = 0, active_rows = 0;
+        std::vector<int> gears;
+        while (std::getline(in, line)) {
+            if (line.empty()) continue;
+            const auto c = split(line);
+            ++rows;
+            max_steer = std::max(max_steer, std::abs(std::strtod(c[steer].c_str(), nullptr)));
+            active_rows += std::strtod(c[active].c_str(), nullptr) != 0;
+            const int g = static_cast<int>(std::lround(std::strtod(c[gear].c_str(), nullptr)));
+            if (gears.empty() || gears.back() != g) gears.push_back(g);
+        }
+        ojson j{{"recording", csv.string()}, {"configuration", sc}, {"mode", "trajectory"}, {"params", a.params},
+                {"rows", rows}, {"max_abs_steer_adas", max_steer},
+                {"steer_active_fraction", rows ? static_cast<double>(active_rows) / static_cast<double>(rows) : 0.0},
+                {"gears", gears}};
+        std::ostringstream md;
+        md << "# Trajectory re-simulation of " << csv.string() << "\n\nThe vehicle followed the trajectory on " << a.net
+           << "; " << sc << " computed from its lane camera. The trajectory has no recorded ADAS outputs to compare with: "
+           << "the recomputed ones are in results.csv.\n\n| rows | max \\|steer_adas\\| [rad] | steering active | gears |\n"
+           << "|---|---|---|---|\n| " << rows << " | " << number(max_steer) << " | "
+           << number(100.0 * j["steer_active_fraction"].get<double>()) << " % | ";
+        for (std::size_t i = 0; i < gears.size() && i < 30; ++i) md << (i ? "→" : "") << gears[i];
+        md << " |\n";
+        write_text_file(out / "resim.json", j.dump(2) + "\n");
+        write_text_file(out / "resim.md", md.str());
+        std::cout << md.str();
+        return 0;
     }
 
     // Compare, row by row: the recording's outputs against the re-simulation's.
@@ -254,14 +350,15 @@ int resim_command(const resim_args& a)
     ojson j;
     j["recording"] = csv.string();
     j["configuration"] = sc;
-    j["mode"] = can_log.empty() ? "signals" : "can_log";
+    j["mode"] = a.trajectory ? "trajectory" : can_log.empty() ? "signals" : "can_log";
     if (!can_log.empty()) j["can_log"] = can_log.string();
     j["params"] = a.params;
     j["identical"] = true;
     std::ostringstream md;
     md << "# Re-simulation of " << csv.string() << "\n\n"
-       << (can_log.empty() ? "The recorded ADAS inputs played back (replay.fmu). "
-                           : "The CAN log " + can_log.string() + " played onto the ECUs' bus. ")
+       << (a.trajectory ? "The vehicle followed the recorded trajectory on " + a.net + ", its lane camera measuring. "
+           : can_log.empty() ? "The recorded ADAS inputs played back (replay.fmu). "
+                             : "The CAN log " + can_log.string() + " played onto the ECUs' bus. ")
        << "Recorded " << recorded << ", re-simulated as " << sc
        << (a.params.empty() ? "" : " with --param") ;
     for (const auto& p : a.params) md << " `" << p << "`";

@@ -26,6 +26,12 @@ struct resim_args {
     /// played onto the ECUs' bus in place of the residual bus's sensor frames (vp.fmu's can_replay).
     std::string can_log;
     bool can = false;
+    /// Trajectory replay: the recording is an ego trajectory (a run's results.csv, a time,x,y,yaw,speed CSV or SUMO
+    /// FCD output) that vehicle.fmu follows exactly on `net` while its lane camera measures.
+    bool trajectory = false;
+    std::string net;                      ///< with --trajectory: the SUMO net (a path or country, city)
+    std::string vehicle = "car";          ///< with --trajectory: the vehicle preset or file
+    std::string trajectory_vehicle = "ego"; ///< with --trajectory: the FCD vehicle
 };
 
 CLI::App* add_resim_command(CLI::App& app, resim_args& args);

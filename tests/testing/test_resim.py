@@ -3,7 +3,8 @@
 firmware and as the model in the loop), then re-simulated open loop: its recorded ADAS inputs played back into the
 same firmware (every output identical), into the firmware with another LKA gain (the differences show, and where),
 into the model in the loop; and its CAN log played onto the ECUs' bus instead of the residual bus (outputs and the
-whole bus trace identical). Bad input: a recording without an ADAS component, CAN replay into the model in the loop.
+whole bus trace identical); its ego trajectory followed by the vehicle (from the run's results.csv, a plain CSV and
+SUMO FCD). Bad input: a recording without an ADAS component, CAN replay into the model in the loop.
 
     /usr/bin/python3 tests/testing/test_resim.py --cosim build/bin/adas-cosim [-v]
 """
@@ -86,6 +87,48 @@ class Resim(unittest.TestCase):
         self.assertTrue(j["identical"])
         # The ECUs' answers and the replayed frames: the bus trace is the recording's, byte for byte.
         self.assertEqual((out / "can0.log").read_bytes(), (self.root / "scd" / "can0.log").read_bytes())
+
+    def test_trajectory_replay_along_the_recorded_pose(self):
+        # The run's own results.csv as the trajectory (the driver's inputs replayed along): the vehicle follows the
+        # recorded pose exactly, and its lane camera measures what it measured then.
+        out = self.root / "traj"
+        r = cosim("resim", self.root / "scd", "--trajectory", "--net", "country", "--out", out)
+        self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+        j = self.outputs(out)
+        self.assertEqual(j["mode"], "trajectory")
+        self.assertLess(j["outputs"]["steer_adas"]["max_abs_difference"], 1e-6, "the same camera readings on the same pose")
+        self.assertTrue(j["outputs"]["adas_steer_active"]["identical"])
+        # A bare trajectory (time,x,y,yaw,speed) and the same as SUMO FCD (front bumper, compass angle, 100 ms):
+        # the outputs are computed along it (no recorded outputs to compare), and both agree.
+        import csv
+        import math
+        rows = list(csv.DictReader(open(self.root / "scd" / "results.csv")))
+        with open(self.root / "traj.csv", "w") as f:
+            f.write("time,x,y,yaw,speed\n")
+            for x in rows:
+                f.write(f"{x['time']},{x['vehicle.x']},{x['vehicle.y']},{x['vehicle.yaw']},{x['vehicle.speed']}\n")
+        with open(self.root / "fcd.xml", "w") as f:
+            f.write("<fcd-export>\n")
+            for i, x in enumerate(rows):
+                if i % 50:
+                    continue
+                yaw = float(x["vehicle.yaw"])
+                fx, fy = float(x["vehicle.x"]) + 1.9 * math.cos(yaw), float(x["vehicle.y"]) + 1.9 * math.sin(yaw)
+                f.write(f'<timestep time="{float(x["time"]):.2f}"><vehicle id="ego" x="{fx:.2f}" y="{fy:.2f}" '
+                        f'angle="{(90 - math.degrees(yaw)) % 360:.2f}" speed="{float(x["vehicle.speed"]):.2f}"/></timestep>\n')
+            f.write("</fcd-export>\n")
+        steer = {}
+        for name in ("traj.csv", "fcd.xml"):
+            o = self.root / ("out_" + name)
+            r = cosim("resim", self.root / name, "--trajectory", "--net", "country", "--sc", "scd", "--out", o)
+            self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+            self.assertIn("no recorded ADAS outputs to compare with", r.stdout)
+            self.assertEqual(self.outputs(o)["rows"], 6001)
+            steer[name] = [float(x["vp.steer_adas"]) for x in csv.DictReader(open(o / "results.csv"))]
+        self.assertLess(max(abs(a - b) for a, b in zip(steer["traj.csv"], steer["fcd.xml"])), 0.03)
+        r = cosim("resim", self.root / "traj.csv", "--trajectory", "--out", self.root / "bad3")
+        self.assertEqual(r.returncode, 1)
+        self.assertIn("--trajectory needs --net", r.stderr)
 
     def test_bad_input(self):
         r = cosim("resim", self.root / "adas", "--can", "--out", self.root / "bad")

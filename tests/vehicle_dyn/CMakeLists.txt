@@ -47,6 +47,7 @@ adas_vehicle_test(test_road_sensors test_road_sensors.cpp)
 adas_vehicle_test(test_road_network test_road_network.cpp)
 adas_vehicle_test(test_road_elevation test_road_elevation.cpp)
 adas_vehicle_test(test_disturbances test_disturbances.cpp)
+adas_vehicle_test(test_trajectory test_trajectory.cpp)
 
 # End to end through the master: needs the FIP adapter (vehicle.fmu) and the scripted driver FMU.
 if(TARGET vehicle_fmu AND TARGET adas-cosim)

@@ -67,6 +67,16 @@ vehicle_simulation::vehicle_simulation(const simulation_config& config, std::fun
     model_ = std::make_unique<vehicle_model>(spec_, road_->ground(), road_->road_surface());
 
     pose2 start{config_.start_x_m, config_.start_y_m, config_.start_yaw_rad};
+    if (!config_.trajectory.empty()) {
+        trajectory_ = std::make_unique<trajectory>(trajectory::load(
+            config_.trajectory, config_.trajectory_vehicle, spec_.front_overhang_m + spec_.cg_to_front_axle_m));
+        const auto p0 = trajectory_->at(trajectory_->points().front().t_s);
+        config_.start_edge.clear();
+        start = {p0.x_m, p0.y_m, p0.yaw_rad};
+        if (road_->has_elevation()) start.z_m = road_->ground_z(vec2(start.x_m, start.y_m));
+        config_.start_speed_m_s = p0.speed_m_s;
+        config_.start_gear = 0;
+    }
     if (!config_.start_edge.empty()) {
         if (!network_)
             throw adas::error("start_edge '" + config_.start_edge + "' needs a net (set the parameter net, or give start_x/start_y/start_yaw)");
@@ -92,9 +102,40 @@ void vehicle_simulation::set_weather(const weather& w)
     model_->set_surface_friction(config_.surface_friction * wet_friction_factor(w.precipitation_mm_h));
 }
 
+void vehicle_simulation::follow_trajectory()
+{
+    const double t = to_seconds(elapsed_) + trajectory_->points().front().t_s;
+    const auto p = trajectory_->at(t);
+    pose2 pose{p.x_m, p.y_m, p.yaw_rad};
+    if (road_->has_elevation()) pose.z_m = road_->ground_z(vec2(p.x_m, p.y_m));
+    // The commanded gear, unless it would over-rev (then the highest one that does not); neutral at a standstill.
+    int gear = inputs_.gear_cmd > 0 ? std::min(inputs_.gear_cmd, spec_.forward_gears()) : trajectory_gear_;
+    auto over_revs = [&](int g) {
+        return g > 0 && std::abs(p.speed_m_s) / spec_.tyre.radius_m * spec_.gearbox.forward_ratios[g - 1] *
+                                spec_.gearbox.final_drive > 0.98 * spec_.engine.rev_limit_rpm * 3.14159265358979323846 / 30;
+    };
+    while (gear > 0 && gear < spec_.forward_gears() && over_revs(gear)) ++gear;
+    if (over_revs(gear)) gear = 0;
+    trajectory_gear_ = gear;
+    model_->place(pose, std::max(p.speed_m_s, 0.0), gear);
+}
+
 void vehicle_simulation::step(sim_duration h)
 {
     if (h < sim_duration::zero()) throw adas::error("step: negative step size " + std::to_string(to_seconds(h)) + " s");
+    if (trajectory_) {
+        const double v0 = outputs_.speed_m_s;
+        elapsed_ += h;
+        follow_trajectory();
+        update_outputs();
+        const double t = to_seconds(elapsed_) + trajectory_->points().front().t_s;
+        outputs_.speed_m_s = trajectory_->at(t).speed_m_s;
+        outputs_.yaw_rate_rad_s = trajectory_->yaw_rate_at(t);
+        outputs_.accel_long_m_s2 = to_seconds(h) > 0 ? (outputs_.speed_m_s - v0) / to_seconds(h) : 0.0;
+        outputs_.accel_lat_m_s2 = outputs_.speed_m_s * outputs_.yaw_rate_rad_s;
+        outputs_.clutch_released = true;
+        return;
+    }
     const auto full = h / config_.sub_step;
     const sim_duration rest = h - full * config_.sub_step;
     for (std::int64_t i = 0; i < full; ++i) sub_step(to_seconds(config_.sub_step));

@@ -48,6 +48,8 @@ public:
         v.bind("split_friction_right", dist_.split_friction_right).parameter().on_set(rebuild);
         v.bind("split_friction_start", dist_.split_friction_start_s).parameter().on_set(rebuild).unit("s");
         v.bind("split_friction_duration", dist_.split_friction_duration_s).parameter().on_set(rebuild).unit("s");
+        v.bind("trajectory", trajectory_).parameter().on_set(rebuild);
+        v.bind("trajectory_vehicle", dist_.trajectory_vehicle).parameter().on_set(rebuild);
         // inputs
         v.bind("throttle", in_.throttle).input();
         v.bind("brake", in_.brake).input();
@@ -130,6 +132,7 @@ private:
         surface_friction_ = 1;
         sub_step_ = 0.001;
         dist_ = veh::simulation_config{};
+        trajectory_.clear();
         in_ = {};
         gear_cmd_ = 0;
         gear_cmd_given_ = false;
@@ -138,7 +141,8 @@ private:
 
     void build()
     {
-        veh::simulation_config c = dist_; // the disturbances; the rest below
+        veh::simulation_config c = dist_; // the disturbances and the trajectory's vehicle; the rest below
+        c.trajectory = trajectory_;
         c.vehicle = vehicle_;
         c.net = net_;
         c.start_edge = start_edge_;
@@ -176,7 +180,8 @@ private:
     std::int32_t start_lane_ = 0, start_gear_ = 0;
     double start_pos_ = 10, start_x_ = 0, start_y_ = 0, start_yaw_ = 0, start_speed_ = 0;
     double precipitation_ = 0, visibility_ = 1000, surface_friction_ = 1, sub_step_ = 0.001;
-    veh::simulation_config dist_; ///< only its disturbance fields are used (wind_gust_n … split_friction_duration_s)
+    veh::simulation_config dist_; ///< only its disturbance fields and trajectory_vehicle are used
+    std::string trajectory_;
     // inputs
     veh::simulation_inputs in_;
     std::int32_t gear_cmd_ = 0;

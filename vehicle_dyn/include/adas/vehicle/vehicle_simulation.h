@@ -13,6 +13,7 @@
 #include "adas/vehicle/lane_sensor.h"
 #include "adas/vehicle/road_geometry.h"
 #include "adas/vehicle/road_network.h"
+#include "adas/vehicle/trajectory.h"
 #include "adas/vehicle/vehicle_model.h"
 #include "adas/vehicle/weather.h"
 
@@ -40,6 +41,10 @@ struct simulation_config {
     double split_friction_right = 1;   ///< ... and on the right wheels' ...
     double split_friction_start_s = 0; ///< ... from this time ...
     double split_friction_duration_s = 0; ///< ... for this long (0: to the end) [s]
+    /// Trajectory replay (docs/resim.md): follow this recorded trajectory exactly instead of the dynamics (the start
+    /// pose is its first point; throttle, brake and steering are ignored; the commanded gear sets the engine speed).
+    std::filesystem::path trajectory;
+    std::string trajectory_vehicle = "ego"; ///< the vehicle of an FCD trajectory
     std::vector<std::filesystem::path> search_dirs; ///< also searched for presets and relative net paths (the FMU's resources/)
 };
 
@@ -116,6 +121,9 @@ private:
     simulation_outputs outputs_;
     sim_duration elapsed_{0};
     double sub_time_s_ = 0; ///< time at the start of the next sub-step (disturbances)
+    std::unique_ptr<trajectory> trajectory_; ///< trajectory replay
+    int trajectory_gear_ = 0;
+    void follow_trajectory();
     struct config_disturbances {
         bool any = false;          ///< some disturbance is set (else the model is left alone: bit-identical runs)
         double camber_force_n = 0; ///< −m·g·sin(road_camber)
