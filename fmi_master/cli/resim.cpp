@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 #include <pugixml.hpp>
 
+#include "adas/core/csv_line.h"
 #include "adas/core/error.h"
 #include "child_process.h"
 #include "job_runner.h"
@@ -32,14 +33,7 @@ const char* const adas_inputs[] = {"lane_d_left", "lane_d_right", "lane_width", 
 /// The outputs compared: recorded (replay.rec_<name>) against recomputed (<adas>.<name>).
 const char* const adas_outputs[] = {"steer_adas", "adas_steer_active", "gear_cmd"};
 
-std::vector<std::string> split(const std::string& line)
-{
-    std::vector<std::string> out;
-    std::string cell;
-    std::istringstream s(line);
-    while (std::getline(s, cell, ',')) out.push_back(cell);
-    return out;
-}
+std::vector<std::string> split(const std::string& line) { return split_csv_line(line); }
 
 std::string number(double v)
 {

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "adas/core/csv_line.h"
 #include "adas/core/error.h"
 #include "adas/fip/tool.h"
 
@@ -138,15 +139,7 @@ private:
         rec_time_ = times_[next_];
     }
 
-    static std::vector<std::string> split(const std::string& line)
-    {
-        std::vector<std::string> out;
-        std::string cell;
-        std::istringstream s(line);
-        while (std::getline(s, cell, ',')) out.push_back(cell);
-        if (!line.empty() && line.back() == ',') out.emplace_back();
-        return out;
-    }
+    static std::vector<std::string> split(const std::string& line) { return adas::split_csv_line(line); }
 
     std::string recording_, vehicle_ = "vehicle", driver_ = "driver", adas_;
     std::vector<real_signal> reals_{{"lane_d_left", "vehicle"},    {"lane_d_right", "vehicle"}, {"lane_width", "vehicle"},

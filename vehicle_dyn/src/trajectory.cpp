@@ -8,6 +8,7 @@
 
 #include <pugixml.hpp>
 
+#include "adas/core/csv_line.h"
 #include "adas/core/error.h"
 
 namespace adas::vehicle {
@@ -23,14 +24,7 @@ double wrap(double a)
     return a;
 }
 
-std::vector<std::string> split(const std::string& line)
-{
-    std::vector<std::string> out;
-    std::string cell;
-    std::istringstream s(line);
-    while (std::getline(s, cell, ',')) out.push_back(cell);
-    return out;
-}
+std::vector<std::string> split(const std::string& line) { return split_csv_line(line); }
 
 double number(const std::string& text, const std::filesystem::path& file, std::size_t line, const std::string& what)
 {
