@@ -43,7 +43,7 @@ ci_targets=(test_fip_frame test_fip_values test_fip_transport test_fip_tool test
   test_fmu_package test_fmu_instance test_system_structure test_thread_pool test_execution fmu_smoke)
 parallel_targets=(test_thread_pool test_execution test_live_server test_vp_determinism test_vp_quantum_keeper test_vp_can test_vp_firmware
   test_vp_platform_config test_vp_run)
-subset_exclude='_NOT_BUILT$|^fuzz_|^(sumo_nets_sources_up_to_date|sc_scenarios_up_to_date|drive_metrics|live_city_driver|live_browser|live_city_scd|city_stress_scd_short|determinism_city_scd|route_end_city_short|route_end_country_short|nets_import)$|^long_|^own_network_'
+subset_exclude='_NOT_BUILT$|^fuzz_|^(sumo_nets_sources_up_to_date|sc_scenarios_up_to_date|drive_metrics|live_city_driver|live_browser|live_city_scd|city_stress_scd_short|determinism_city_scd|route_end_city_short|route_end_country_short|nets_import|adas_metrics|catalogue_up_to_date|adas_cosim_test|broken_firmware|resim|catalogue_short|vehicle_manoeuvres)$|^long_|^own_network_'
 subset=()
 case "${1:-}" in
   --ci) subset=("${ci_targets[@]}"); shift ;;
