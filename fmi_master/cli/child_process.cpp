@@ -4,6 +4,7 @@
 #include <spawn.h>
 #include <sys/wait.h>
 
+#include <cerrno>
 #include <csignal>
 #include <cstring>
 
@@ -66,6 +67,22 @@ std::string shell_quote(const std::string& s)
         else q += c;
     }
     return q + "'";
+}
+
+std::string command_line(const std::vector<std::string>& argv)
+{
+    std::string s;
+    for (const auto& a : argv) s += (s.empty() ? "" : " ") + shell_quote(a);
+    return s;
+}
+
+int run_to_end(const std::vector<std::string>& argv, const std::filesystem::path& log)
+{
+    const pid_t pid = spawn_process(argv, log);
+    int status = 0;
+    while (::waitpid(pid, &status, 0) < 0)
+        if (errno != EINTR) throw error("waiting for " + argv.front() + ": " + std::strerror(errno));
+    return exit_code_of(status);
 }
 
 } // namespace adas::cli

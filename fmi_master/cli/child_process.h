@@ -19,4 +19,10 @@ int exit_code_of(int wait_status);
 /// `s` quoted for a POSIX shell: unchanged when it only has safe characters, else in single quotes.
 std::string shell_quote(const std::string& s);
 
+/// `argv` as one shell command line (each word shell_quote()d), for messages and job lists.
+std::string command_line(const std::vector<std::string>& argv);
+
+/// spawn_process() and wait for it; returns its exit_code_of(). Throws adas::error when it cannot be waited for.
+int run_to_end(const std::vector<std::string>& argv, const std::filesystem::path& log);
+
 } // namespace adas::cli

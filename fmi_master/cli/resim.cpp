@@ -1,7 +1,5 @@
 #include "resim.h"
 
-#include <sys/wait.h>
-
 #include <array>
 #include <cerrno>
 #include <cmath>
@@ -50,13 +48,12 @@ std::string first_line(const fs::path& file)
     return line;
 }
 
-/// "adas" or "vp": the component of the recording with a steer_adas column.
-std::string recorded_adas_component(const fs::path& csv)
+/// "adas" or "vp": the component of a results.csv header with a steer_adas column; "" when none has one.
+std::string adas_component_of(const std::string& header)
 {
-    for (const auto& h : split(first_line(csv)))
+    for (const auto& h : split(header))
         if (h.size() > 11 && h.compare(h.size() - 11, 11, ".steer_adas") == 0) return h.substr(0, h.size() - 11);
-    throw error(csv.string() + ": no column <component>.steer_adas: not the results.csv of a run with an ADAS "
-                "component (adas.fmu or vp.fmu)");
+    return "";
 }
 
 double last_time(const fs::path& csv)
@@ -142,14 +139,14 @@ int resim_command(const resim_args& a)
     fs::path csv = fs::absolute(a.recording);
     if (fs::is_directory(csv)) csv /= "results.csv";
     if (!fs::is_regular_file(csv)) throw error(csv.string() + ": not found (give a run's folder or its results.csv)");
-    const bool fcd = first_line(csv).rfind("<", 0) == 0 || first_line(csv).find("<?xml") != std::string::npos;
+    const std::string header = first_line(csv);
+    const bool fcd = header.rfind("<", 0) == 0;
     if (a.trajectory && a.net.empty()) throw error("--trajectory needs --net (the SUMO net the trajectory was driven on)");
     // What the recording holds of the ADAS outputs: with a trajectory there may be none (a CSV, FCD).
-    std::string recorded;
-    if (!a.trajectory) recorded = recorded_adas_component(csv);
-    else if (!fcd)
-        for (const auto& h : split(first_line(csv)))
-            if (h.size() > 11 && h.compare(h.size() - 11, 11, ".steer_adas") == 0) recorded = h.substr(0, h.size() - 11);
+    const std::string recorded = fcd ? "" : adas_component_of(header);
+    if (!a.trajectory && recorded.empty())
+        throw error(csv.string() + ": no column <component>.steer_adas: not the results.csv of a run with an ADAS "
+                    "component (adas.fmu or vp.fmu); an ego trajectory goes with --trajectory --net NET");
     const std::string sc = !a.sc.empty() ? a.sc : (recorded == "adas" || (a.trajectory && recorded.empty())) ? "adas" : "scd";
     const fs::path out = fs::absolute(a.out.empty() ? csv.parent_path() / ("resim-" + sc) : fs::path(a.out)).lexically_normal();
     const fs::path fmus = a.fmu_dir.empty() ? fs::path(ADAS_DEFAULT_FMU_DIR) : fs::absolute(a.fmu_dir);
@@ -226,11 +223,7 @@ int resim_command(const resim_args& a)
     for (const auto& p : a.params) argv.insert(argv.end(), {"--param", p});
     std::cout << "adas-cosim resim: " << csv.string() << " (" << number(stop) << " s, recorded " << recorded << ") into "
               << sc << "; " << out.string() << std::endl;
-    const pid_t pid = spawn_process(argv, out / "resim.log");
-    int status = 0;
-    while (::waitpid(pid, &status, 0) < 0)
-        if (errno != EINTR) throw error("waiting for the re-simulation: " + std::string(std::strerror(errno)));
-    if (const int code = exit_code_of(status); code != 0) {
+    if (const int code = run_to_end(argv, out / "resim.log"); code != 0) {
         std::cerr << "adas-cosim resim: the re-simulation failed (exit code " << code << "): " << last_line(out / "resim.log")
                   << " (" << (out / "resim.log").string() << ")\n";
         return 1;
@@ -299,7 +292,8 @@ int resim_command(const resim_args& a)
     std::vector<difference> diffs;
     std::vector<std::pair<std::size_t, std::size_t>> cols;
     for (const char* s : adas_outputs) {
-        diffs.push_back({s});
+        diffs.emplace_back();
+        diffs.back().name = s;
         cols.push_back({rec.col(recorded + "." + s, csv), now.col(target + "." + s, out / "results.csv")});
     }
     std::ofstream side(out / "resim.csv");

@@ -300,13 +300,6 @@ std::vector<run_plan> plan_runs(const sweep_args& a, const fs::path& scenario, c
     return runs;
 }
 
-std::string command_line(const std::vector<std::string>& argv)
-{
-    std::string s;
-    for (const auto& a : argv) s += (s.empty() ? "" : " ") + shell_quote(a);
-    return s;
-}
-
 /// What the summary knows about a run: sweep.json (written before it starts), exit_code (after it ended).
 ojson run_record(const run_plan& r)
 {

@@ -1,7 +1,5 @@
 #include "test_command.h"
 
-#include <sys/wait.h>
-
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
@@ -126,13 +124,9 @@ std::vector<entry> find_entries(const std::vector<std::string>& paths)
 void validate_criteria(const entry& e, const fs::path& log_dir)
 {
     const fs::path log = log_dir / (e.name + ".criteria.log");
-    const pid_t pid = spawn_process({python_interpreter, find_script("drive_metrics.py").string(), "--criteria",
-                                     (e.dir / criteria_file).string(), "--validate"},
-                                    log);
-    int status = 0;
-    while (::waitpid(pid, &status, 0) < 0)
-        if (errno != EINTR) throw error("waiting for drive_metrics.py: " + std::string(std::strerror(errno)));
-    if (exit_code_of(status) != 0) {
+    if (run_to_end({python_interpreter, find_script("drive_metrics.py").string(), "--criteria",
+                    (e.dir / criteria_file).string(), "--validate"},
+                   log) != 0) {
         std::ifstream in(log);
         std::stringstream text;
         text << in.rdbuf();
@@ -215,13 +209,6 @@ std::vector<test_run> plan(const test_args& a, const std::vector<entry>& entries
     }
     if (runs.empty()) throw error("no test drives: none of the entries has the configurations asked for (--sc)");
     return runs;
-}
-
-std::string command_line(const std::vector<std::string>& argv)
-{
-    std::string s;
-    for (const auto& a : argv) s += (s.empty() ? "" : " ") + shell_quote(a);
-    return s;
 }
 
 /// The run's groups: from its metrics.json "criteria", or all "error" when the run or its evaluation failed.
