@@ -7,6 +7,7 @@
 #define SUMO_SELECT(label) ((void)(label))
 #define SUMO_START_RETRIES ::libsumo::DEFAULT_NUM_RETRIES
 #define SUMO_BEFORE_START() ((void)0)
+#define SUMO_IN_PROCESS 1
 #include "sumo_api_impl.inc"
 
 namespace adas::traffic::detail {

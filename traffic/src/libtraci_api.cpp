@@ -14,6 +14,7 @@
 // TraCI writes to its socket with plain send(): a SUMO process that died (bad configuration, closed GUI) would
 // kill the tool with SIGPIPE instead of giving an error.
 #define SUMO_BEFORE_START() std::signal(SIGPIPE, SIG_IGN)
+#define SUMO_IN_PROCESS 0
 #include "sumo_api_impl.inc"
 
 namespace adas::traffic::detail {

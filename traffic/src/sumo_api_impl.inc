@@ -11,6 +11,7 @@
 
 #include <cstdio>
 #include <exception>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -34,21 +35,15 @@ auto checked(const char* call, F&& f) -> decltype(f())
     }
 }
 
-/// The number in a subscription result (libsumo and libtraci both deliver an int as TraCIInt, a double as
-/// TraCIDouble).
-int number_of(const libsumo::TraCIResult& r)
-{
-    if (const auto* i = dynamic_cast<const libsumo::TraCIInt*>(&r)) return i->value;
-    if (const auto* d = dynamic_cast<const libsumo::TraCIDouble*>(&r)) return static_cast<int>(d->value);
-    throw adas::error("SUMO subscription: a lane's vehicle number is not a number (" + r.getString() + ")");
-}
-
+#if !SUMO_IN_PROCESS
+/// The number in a subscription result (libtraci delivers a double as TraCIDouble, an int as TraCIInt).
 double value_of(const libsumo::TraCIResult& r)
 {
     if (const auto* d = dynamic_cast<const libsumo::TraCIDouble*>(&r)) return d->value;
     if (const auto* i = dynamic_cast<const libsumo::TraCIInt*>(&r)) return i->value;
-    throw adas::error("SUMO subscription: a lane's mean speed is not a number (" + r.getString() + ")");
+    throw adas::error("SUMO subscription: a vehicle's speed is not a number (" + r.getString() + ")");
 }
+#endif
 
 class SUMO_IMPL final : public sumo_api {
 public:
@@ -144,29 +139,43 @@ public:
         select();
         return checked("edge.getIDList", [] { return ::SUMO_NS::Edge::getIDList(); });
     }
-    void subscribe_road_traffic() override
-    {
-        select();
-        checked("lane.subscribe", [] {
-            for (const auto& l : ::SUMO_NS::Lane::getIDList())
-                ::SUMO_NS::Lane::subscribe(l, {libsumo::LAST_STEP_VEHICLE_NUMBER, libsumo::LAST_STEP_MEAN_SPEED});
-            return 0;
-        });
-    }
+    // The vehicles on a lane and their speeds, summed in vehicle.getIDList's order by both backends (so that they
+    // give bit-identical totals). libsumo reads each vehicle directly, in this process: cheaper than two
+    // subscriptions per lane, which SUMO serves for every lane of the net at every step (1.4 ms of 2.6 per step in
+    // the city with 200 vehicles). libtraci subscribes each vehicle once, when it first appears, so that a step
+    // costs two round trips, not two per vehicle.
+    void subscribe_road_traffic() override { known_.clear(); }
     road_traffic road_traffic_totals() override
     {
         select();
-        return checked("lane.getAllSubscriptionResults", [] {
+        return checked("vehicle speeds", [&] {
             road_traffic out;
-            for (const auto& [lane, values] : ::SUMO_NS::Lane::getAllSubscriptionResults()) {
-                const auto n = values.find(libsumo::LAST_STEP_VEHICLE_NUMBER);
-                const auto v = values.find(libsumo::LAST_STEP_MEAN_SPEED);
-                if (n == values.end() || v == values.end()) continue;
-                const int count = number_of(*n->second);
-                if (count == 0) continue; // an empty lane reports its speed limit as the mean
-                out.vehicles += count;
-                out.speed_sum += count * value_of(*v->second);
+            const auto ids = ::SUMO_NS::Vehicle::getIDList();
+#if SUMO_IN_PROCESS
+            for (const auto& id : ids) {
+                if (::SUMO_NS::Vehicle::getLaneID(id).empty()) continue; // teleporting
+                out.vehicles += 1;
+                out.speed_sum += ::SUMO_NS::Vehicle::getSpeed(id);
             }
+#else
+            for (const auto& id : ids)
+                if (known_.insert(id).second)
+                    ::SUMO_NS::Vehicle::subscribe(id, {libsumo::VAR_LANE_ID, libsumo::VAR_SPEED});
+            if (known_.size() > 2 * ids.size() + 64) { // forget the vehicles that have left
+                std::set<std::string> now(ids.begin(), ids.end());
+                known_.swap(now);
+            }
+            const auto results = ::SUMO_NS::Vehicle::getAllSubscriptionResults();
+            for (const auto& id : ids) {
+                const auto r = results.find(id);
+                if (r == results.end()) continue;
+                const auto lane = r->second.find(libsumo::VAR_LANE_ID);
+                const auto speed = r->second.find(libsumo::VAR_SPEED);
+                if (lane == r->second.end() || speed == r->second.end() || lane->second->getString().empty()) continue;
+                out.vehicles += 1;
+                out.speed_sum += value_of(*speed->second);
+            }
+#endif
             return out;
         });
     }
@@ -376,6 +385,7 @@ private:
     static inline int instances_ = 0;
     std::string label_;
     bool open_ = false;
+    std::set<std::string> known_; ///< libtraci: the vehicles subscribed to (road_traffic_totals)
 };
 
 } // namespace

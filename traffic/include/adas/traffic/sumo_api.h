@@ -101,10 +101,10 @@ public:
 
     /// edge.getIDList (normal and internal edges).
     virtual std::vector<std::string> edge_ids() = 0;
-    /// edge.subscribe(LAST_STEP_VEHICLE_NUMBER, LAST_STEP_MEAN_SPEED) for every edge, normal and internal: from
-    /// then on every step delivers them in one batch (for libtraci one round trip, not two per edge).
+    /// Prepares road_traffic_totals (libtraci: forgets the vehicles subscribed to).
     virtual void subscribe_road_traffic() = 0;
-    /// The totals of the subscribed edge values after the last step (subscribe_road_traffic first).
+    /// The vehicles on a lane (not teleporting) after the last step and the sum of their speeds, in
+    /// vehicle.getIDList's order: the same bits from both backends.
     virtual road_traffic road_traffic_totals() = 0;
     /// lane.getMaxSpeed [m/s].
     virtual double lane_max_speed(const std::string& lane) = 0;
