@@ -6,13 +6,26 @@
 #     [RESOURCES <files>...]            # copied into resources/
 #     [MODEL_IDENTIFIER <id>]           # default: <name>
 #     [TRANSPORT unix|tcp]              # default: the list's, else unix
+#     [IN_PROCESS <module target>]      # the tool as an in-process library (ADAS_FIP_TOOL_MODULE; docs/fip.md)
 #     [BUNDLE_TOOL])                    # copy the tool into resources/ so the .fmu can move to another machine
 #
 # Lays out a FIP tool-coupling FMU in build/fmus/<name>/ — modelDescription.xml and resources/fip.json written by
 # fip-package, binaries/linux64/<id>.so a copy of the one generic adapter (fip_adapter) — and zips it to
 # build/fmus/<name>.fmu. Target: <name>_fmu (also listed in the global property ADAS_TOOL_FMUS).
+# adas_add_tool_module(<target> SOURCES <files>... LIBRARIES <libs>...): the in-process build of a FIP tool, a
+# shared library exporting only the entry of in_process.h (its static libraries stay private to it).
+function(adas_add_tool_module target)
+  cmake_parse_arguments(M "" "" "SOURCES;LIBRARIES;DEFINITIONS" ${ARGN})
+  add_library(${target} MODULE ${M_SOURCES})
+  target_link_libraries(${target} PRIVATE ${M_LIBRARIES})
+  target_compile_definitions(${target} PRIVATE ADAS_FIP_MODULE ${M_DEFINITIONS})
+  set_target_properties(${target} PROPERTIES PREFIX "lib" CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
+    LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+  target_link_options(${target} PRIVATE -Wl,--no-undefined -Wl,--exclude-libs,ALL -Wl,-Bsymbolic)
+endfunction()
+
 function(adas_add_tool_fmu name)
-  cmake_parse_arguments(F "BUNDLE_TOOL" "VARIABLES;TOOL;MODEL_IDENTIFIER;TRANSPORT" "ARGS;ENV;RESOURCES" ${ARGN})
+  cmake_parse_arguments(F "BUNDLE_TOOL" "VARIABLES;TOOL;MODEL_IDENTIFIER;TRANSPORT;IN_PROCESS" "ARGS;ENV;RESOURCES" ${ARGN})
   if(NOT F_VARIABLES OR NOT F_TOOL)
     message(FATAL_ERROR "adas_add_tool_fmu(${name}): VARIABLES and TOOL are required")
   endif()
@@ -40,11 +53,16 @@ function(adas_add_tool_fmu name)
   if(F_TRANSPORT)
     list(APPEND args --transport ${F_TRANSPORT})
   endif()
+  set(module_deps)
+  if(F_IN_PROCESS)
+    list(APPEND args --in-process $<TARGET_FILE:${F_IN_PROCESS}>)
+    set(module_deps ${F_IN_PROCESS} $<TARGET_FILE:${F_IN_PROCESS}>)
+  endif()
   set(generated ${root}/modelDescription.xml ${root}/resources/fip.json)
   # The tool is a dependency even when not bundled: building the FMU must build what it runs.
   add_custom_command(OUTPUT ${generated}
     COMMAND fip-package ${args}
-    DEPENDS fip-package ${list} ${F_TOOL} $<TARGET_FILE:${F_TOOL}>
+    DEPENDS fip-package ${list} ${F_TOOL} $<TARGET_FILE:${F_TOOL}> ${module_deps}
     COMMENT "Generating the FIP tool FMU description of ${name}" VERBATIM)
 
   set(binary ${root}/binaries/linux64/${id}.so)

@@ -9,7 +9,8 @@ add_library(adas_fip STATIC
   src/values.cpp
   src/protocol.cpp
   src/transport.cpp
-  src/tool.cpp)
+  src/tool.cpp
+  src/in_process.cpp)
 set_target_properties(adas_fip PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(adas_fip PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(adas_fip PUBLIC adas_core Threads::Threads PRIVATE OpenSSL::Crypto)

@@ -13,7 +13,7 @@ add_library(adas_ssp STATIC src/system_structure.cpp)
 target_link_libraries(adas_ssp PUBLIC adas_core PRIVATE pugixml::pugixml)
 
 add_library(adas_master STATIC
-  src/thread_pool.cpp
+  src/step_thread.cpp
   src/system.cpp
   src/run.cpp
   src/execution.cpp

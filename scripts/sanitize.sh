@@ -40,8 +40,8 @@ jobs=${JOBS:-$(nproc)}
 # Subsets: the targets to build. Their tests are what ctest finds built; the tests of targets not built
 # (<target>_NOT_BUILT) and the script-only checks (python, no sanitized code) are left out.
 ci_targets=(test_fip_frame test_fip_values test_fip_transport test_fip_tool test_oil test_model_description
-  test_fmu_package test_fmu_instance test_system_structure test_thread_pool test_execution fmu_smoke)
-parallel_targets=(test_thread_pool test_execution test_live_server test_vp_determinism test_vp_quantum_keeper test_vp_can test_vp_firmware
+  test_fmu_package test_fmu_instance test_system_structure test_step_thread test_execution fmu_smoke)
+parallel_targets=(test_step_thread test_execution test_live_server test_vp_determinism test_vp_quantum_keeper test_vp_can test_vp_firmware
   test_vp_platform_config test_vp_run)
 subset_exclude='_NOT_BUILT$|^fuzz_|^(sumo_nets_sources_up_to_date|sc_scenarios_up_to_date|drive_metrics|live_city_driver|live_browser|live_city_scd|city_stress_scd_short|determinism_city_scd|route_end_city_short|route_end_country_short|nets_import|adas_metrics|catalogue_up_to_date|adas_cosim_test|broken_firmware|resim|catalogue_short|vehicle_manoeuvres)$|^long_|^own_network_'
 subset=()

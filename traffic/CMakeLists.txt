@@ -28,6 +28,7 @@ target_compile_definitions(adas_traffic PUBLIC ADAS_SUMO_HOME="${ADAS_SUMO_HOME}
 if(TARGET adas_fip)
   add_executable(adas-traffic-tool tool/traffic_tool.cpp)
   target_link_libraries(adas-traffic-tool PRIVATE adas_traffic adas_fip)
+  adas_add_tool_module(adas-traffic-fip SOURCES tool/traffic_tool.cpp LIBRARIES adas_traffic adas_fip)
 endif()
 
 # The tool FMU, with the built networks as resources (flat: <net>.sumocfg finds its files next to it).
@@ -40,7 +41,7 @@ if(TARGET adas-traffic-tool AND TARGET fip_adapter AND TARGET fip-package)
   endforeach()
   list(APPEND net_files ${ADAS_SUMO_NETS_DIR}/city/vtypes.add.xml)
   adas_add_tool_fmu(traffic VARIABLES ${CMAKE_CURRENT_SOURCE_DIR}/tool/traffic.json TOOL adas-traffic-tool
-    RESOURCES ${net_files})
+    IN_PROCESS adas-traffic-fip RESOURCES ${net_files})
   add_dependencies(traffic_fmu sumo_nets)
 endif()
 

@@ -48,10 +48,12 @@ if(TARGET adas_fip)
   add_executable(adas-vehicle-tool tool/vehicle_tool.cpp)
   target_link_libraries(adas-vehicle-tool PRIVATE adas_vehicle adas_fip)
   install(TARGETS adas-vehicle-tool RUNTIME DESTINATION bin)
+  adas_add_tool_module(adas-vehicle-fip SOURCES tool/vehicle_tool.cpp LIBRARIES adas_vehicle adas_fip)
   if(TARGET fip_adapter AND TARGET fip-package)
     adas_add_tool_fmu(vehicle
       VARIABLES ${CMAKE_CURRENT_SOURCE_DIR}/tool/vehicle.json
       TOOL adas-vehicle-tool
+      IN_PROCESS adas-vehicle-fip
       RESOURCES ${vehicle_presets})
   endif()
 endif()

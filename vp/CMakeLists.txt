@@ -106,13 +106,15 @@ if(TARGET adas_fip)
   add_executable(adas-vp-tool tool/vp_tool.cpp)
   target_link_libraries(adas-vp-tool PRIVATE adas_vp adas_fip CLI11::CLI11 nlohmann_json::nlohmann_json)
   target_compile_definitions(adas-vp-tool PRIVATE ADAS_DEFAULT_DBC="${ADAS_VP_DBC}")
+  adas_add_tool_module(adas-vp-fip SOURCES tool/vp_tool.cpp
+    LIBRARIES adas_vp adas_fip CLI11::CLI11 nlohmann_json::nlohmann_json DEFINITIONS ADAS_DEFAULT_DBC="${ADAS_VP_DBC}")
   if(TARGET fip_adapter AND TARGET fip-package)
     set(vp_list ${CMAKE_CURRENT_BINARY_DIR}/vp.json)
     add_custom_command(OUTPUT ${vp_list}
       COMMAND adas-vp-tool --variables ${ADAS_VP_DBC} -o ${vp_list}
       DEPENDS adas-vp-tool ${ADAS_VP_DBC}
       COMMENT "Listing the FMI variables of vp.fmu from adas.dbc" VERBATIM)
-    adas_add_tool_fmu(vp VARIABLES ${vp_list} TOOL adas-vp-tool ARGS --dbc \${FMU_RESOURCES}/adas.dbc
+    adas_add_tool_fmu(vp VARIABLES ${vp_list} TOOL adas-vp-tool IN_PROCESS adas-vp-fip ARGS --dbc \${FMU_RESOURCES}/adas.dbc
       RESOURCES ${ADAS_VP_DBC})
   endif()
 endif()

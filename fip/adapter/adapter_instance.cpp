@@ -131,8 +131,10 @@ void instance::start(const std::string& guid, const std::string& resource_locati
         throw error("GUID " + guid + " does not match " + config_.guid + " in " + config_.file.string() +
                     " (modelDescription.xml and resources/fip.json come from different packagings; rebuild the FMU)");
     build_variable_table();
-    if (config_.launch) launch_tool();
-    else connect_tool();
+    if (!open_in_process()) {
+        if (config_.launch) launch_tool();
+        else connect_tool();
+    }
     handshake(guid, resource_location);
     queue_start_values();
     started_ = true;
@@ -265,7 +267,7 @@ void instance::launch_tool()
     };
     for (;;) {
         if (auto admitted = gate.wait(std::min(milliseconds(20), remaining(deadline)))) {
-            conn_ = std::move(admitted->conn());
+            link_ = std::make_unique<socket_link>(std::move(admitted->conn()));
             tool_name_ = admitted->hello().tool_name;
             prove_ = admitted->prove_payload();
             for (const auto& l : admitted->early_logs()) {
@@ -285,6 +287,40 @@ void instance::launch_tool()
                         " s (the limit is FIP_CONNECT_TIMEOUT or timeouts.connect_s in fip.json; a tool built on "
                         "adas::fip::serve connects to --fip ENDPOINT or $FIP_ENDPOINT)" + refusals() + tool_output());
     }
+}
+
+bool instance::open_in_process()
+{
+    if (!config_.in_process || config_.process_forced) return false;
+    for (const auto& n : config_.isolate)
+        if (n == "all" || n == name_) return false;
+    if (config_.launch && (!config_.launch->env.empty() || !config_.launch->working_dir.empty())) {
+        log(fmi2OK, "logFip", "the tool runs as a process: fip.json gives it its own environment or working "
+                              "directory, which an in-process tool cannot have");
+        return false;
+    }
+    const std::map<std::string, std::string> substitutions = {{"FMU_RESOURCES", config_.resources.string()},
+                                                              {"FIP_INSTANCE", name_}};
+    std::vector<std::string> args;
+    for (const auto& a : config_.in_process->args) args.push_back(expand(a, substitutions));
+    try {
+        auto link = std::make_unique<in_process_link>(config_.in_process->library, args);
+        tool_name_ = link->tool_name();
+        link_ = std::move(link);
+    } catch (const in_process_busy& e) {
+        log(fmi2OK, "logFip", std::string(e.what()) + ": starting it as a process");
+        return false;
+    }
+    in_process_ = true;
+    exe_name_ = config_.in_process->library.filename().string();
+    endpoint_text_ = "in-process";
+    // The socket path's `chello` goes out with the tool gate; here it travels with `cinst`.
+    payload_.clear();
+    append_hello(payload_);
+    queue_frame(payload_);
+    hello_pending_ = true;
+    log(fmi2OK, "logFip", "loaded " + tool_label() + " into this process");
+    return true;
 }
 
 void instance::connect_tool()
@@ -317,7 +353,7 @@ void instance::connect_tool()
                     (secret_ ? " (it is not the tool, or it was given another secret: FIP_SECRET_FILE here, "
                                "--fip-secret-file there)"
                              : ""));
-    conn_ = std::move(ch.conn());
+    link_ = std::make_unique<socket_link>(std::move(ch.conn()));
     tool_name_ = ch.hello().tool_name;
     prove_ = ch.prove_payload();
     ++round_trips_;
@@ -340,8 +376,10 @@ void instance::handshake(const std::string& guid, const std::string& resource_lo
     payload_.clear();
     append_command(payload_, cmd);
     queue_frame(payload_);
-    const fmi2Status st = prove_.empty() ? exchange("fmi2Instantiate", {verb::inst}, config_.tune.startup)
-                                         : exchange("fmi2Instantiate", {verb::prove, verb::inst}, config_.tune.startup);
+    const fmi2Status st = hello_pending_    ? exchange("fmi2Instantiate", {verb::hello, verb::inst}, config_.tune.startup)
+                          : prove_.empty() ? exchange("fmi2Instantiate", {verb::inst}, config_.tune.startup)
+                                           : exchange("fmi2Instantiate", {verb::prove, verb::inst}, config_.tune.startup);
+    hello_pending_ = false;
     if (st >= fmi2Error) throw already_logged{};
     log(fmi2OK, "logFip", "coupled to " + tool_label() + " on " + endpoint_text_);
 }
@@ -409,7 +447,7 @@ instance::~instance()
         }
         if (!step_done_.load(std::memory_order_acquire)) {
             if (process_) ::kill(-process_->pid(), SIGKILL);
-            else conn_.shutdown_send();
+            else if (link_) link_->shutdown_send();
             if (config_.tune.async == async_mode::poll) {
                 step_deadline_ = clock::now() + grace;
                 collect_step(true);
@@ -428,12 +466,12 @@ instance::~instance()
         reader_wake_.notify_one();
         reader_.join();
     }
-    if (conn_.is_open() && phase_ != phase::failed) {
+    if (link_ && link_->is_open() && phase_ != phase::failed) {
         // Ask politely; the stub answers afree, closes the connection and exits.
         try {
             payload_.clear();
             append_simple_command(payload_, verb::free);
-            conn_.send_frame(payload_);
+            link_->send_frame(payload_);
             bool got = false;
             read_answer(verb::free, clock::now() + grace, true, got);
         } catch (const std::exception&) { // the tool is going anyway; how it ended is reported below
@@ -479,6 +517,7 @@ fmi2Status instance::unsupported(const char* function, const char* why)
 
 std::string instance::tool_label() const
 {
+    if (in_process_) return "the tool '" + tool_name_ + "' (in-process, " + exe_name_ + ")";
     if (!process_) return "the tool at " + endpoint_text_;
     std::string label = "the tool '" + tool_name_ + "' (";
     if (tool_name_ != exe_name_) label += exe_name_ + ", ";
@@ -562,8 +601,9 @@ fmi2Status instance::read_answer(verb v, clock::time_point deadline, bool blocki
 {
     got = false;
     for (;;) {
-        if (blocking) conn_.receive_frame(rx_, remaining(deadline));
-        else if (!conn_.poll_frame(rx_)) return fmi2OK;
+        if (!link_) throw connection_closed("the connection to the tool is closed");
+        if (blocking) link_->receive_frame(rx_, remaining(deadline));
+        else if (!link_->poll_frame(rx_)) return fmi2OK;
         switch (classify_reply(rx_)) {
         case reply_kind::log: {
             const log_reply l = read_log(rx_);
@@ -592,7 +632,8 @@ fmi2Status instance::exchange(const char* function, std::initializer_list<verb> 
     fmi2Status worst = fmi2OK;
     ++round_trips_;
     try {
-        conn_.send_encoded(tx_);
+        if (!link_) throw connection_closed("the connection to the tool is closed");
+        link_->send_encoded(tx_);
         tx_.clear();
         std::size_t n = 0;
         for (verb v : expected) {
@@ -975,7 +1016,7 @@ fmi2Status instance::do_step(double t, double h)
     step_end_ns_ = t_ns + to_ns(h);
     if (t_ns != time_ns_) time_ns_ = t_ns; // messages name the step's start
 
-    const bool async = callbacks_.stepFinished && config_.tune.async != async_mode::off;
+    const bool async = !in_process_ && callbacks_.stepFinished && config_.tune.async != async_mode::off;
     if (!async) {
         const fmi2Status s = exchange("fmi2DoStep", {verb::step}, config_.tune.call,
                                       [&](cursor& c) { store_values(c, "fmi2DoStep"); });
@@ -984,7 +1025,8 @@ fmi2Status instance::do_step(double t, double h)
         return s;
     }
     try {
-        conn_.send_encoded(tx_);
+        if (!link_) throw connection_closed("the connection to the tool is closed");
+        link_->send_encoded(tx_);
         tx_.clear();
     } catch (const connection_closed& e) {
         return lose_tool("fmi2DoStep", loss::closed, e.what());
@@ -1001,7 +1043,7 @@ fmi2Status instance::do_step(double t, double h)
         // Arm the socket in the process's collector: a system call, no thread to wake (step_collector.h).
         try {
             if (!collector_) collector_ = step_collector::acquire();
-            collector_->watch(this, conn_.fd(), step_deadline_);
+            collector_->watch(this, link_->fd(), step_deadline_);
         } catch (const std::exception& e) { // nothing the tool did: the collector could not be set up here
             phase_ = phase::stepping;
             return lose_tool("fmi2DoStep", loss::local, e.what());
@@ -1040,7 +1082,7 @@ void instance::notify_step_finished()
 void instance::close_connection()
 {
     if (collector_) collector_->unregister(this); // before close(): the socket's number may be reused at once
-    conn_.close();
+    if (link_) link_->close();
 }
 
 bool instance::collect_step(bool blocking)

@@ -260,6 +260,23 @@ tool_config load_tool_config(const fs::path& resources)
             launch.transport = l.value("transport", "unix");
             cfg.launch = std::move(launch);
         }
+        if (doc.contains("in_process")) {
+            const json& ip = doc["in_process"];
+            const std::string where = src + ": in_process";
+            if (!ip.is_object() || !ip.contains("library") || !ip["library"].is_string())
+                throw error(where + " must be an object with \"library\": the tool library's path");
+            in_process_config c;
+            c.library = ip["library"].get<std::string>();
+            if (c.library.is_relative()) c.library = cfg.resources / c.library;
+            if (ip.contains("args")) {
+                if (!ip["args"].is_array()) throw error(where + ".args must be an array of strings");
+                for (const json& a : ip["args"]) {
+                    if (!a.is_string()) throw error(where + ".args must hold strings only");
+                    c.args.push_back(a.get<std::string>());
+                }
+            }
+            cfg.in_process = std::move(c);
+        }
 
         if (doc.contains("timeouts")) {
             const json& to = doc["timeouts"];
@@ -301,7 +318,24 @@ tool_config load_tool_config(const fs::path& resources)
         else if (mode != "file")
             throw error("FIP_TOOL_STDERR='" + mode + "' is unknown (use inherit, or file, the default)");
     }
-    if (const char* tr = std::getenv("FIP_TRANSPORT"); tr && *tr && cfg.launch) cfg.launch->transport = tr;
+    if (const char* tr = std::getenv("FIP_TRANSPORT"); tr && *tr) {
+        const std::string mode = tr;
+        if (mode != "in-process" && mode != "unix" && mode != "tcp")
+            throw error("FIP_TRANSPORT='" + mode + "' is unknown (use in-process, unix or tcp)");
+        if (mode != "in-process") {
+            cfg.process_forced = true;
+            if (cfg.launch) cfg.launch->transport = mode;
+        }
+    }
+    if (const char* iso = std::getenv("FIP_ISOLATE"); iso && *iso) {
+        const std::string list = iso;
+        std::size_t begin = 0;
+        while (begin <= list.size()) {
+            const std::size_t end = std::min(list.find(',', begin), list.size());
+            if (end > begin) cfg.isolate.push_back(list.substr(begin, end - begin));
+            begin = end + 1;
+        }
+    }
     if (const char* f = std::getenv("FIP_SECRET_FILE"); f && *f) t.secret_file = f;
     if (cfg.launch && cfg.launch->transport != "unix" && cfg.launch->transport != "tcp")
         throw error(src + ": launch.transport '" + cfg.launch->transport + "' is unknown (use unix or tcp)");

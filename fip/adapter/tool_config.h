@@ -35,6 +35,13 @@ struct launch_config {
     std::string transport = "unix";           ///< unix | tcp (loopback)
 };
 
+/// The tool built as a library the adapter can load into the importer's process (fip.json "in_process";
+/// in_process.h). Used instead of `launch` unless FIP_TRANSPORT or FIP_ISOLATE ask for a process.
+struct in_process_config {
+    std::filesystem::path library;   ///< absolute, or relative to the resources directory
+    std::vector<std::string> args;   ///< the tool's arguments; ${FMU_RESOURCES} and ${FIP_INSTANCE} expand
+};
+
 /// How the adapter reacts to asynchronous steps (FIP_ASYNC or fip.json "async").
 enum class async_mode {
     collector, ///< the process's step collector (one epoll thread) reads the answer, calls stepFinished (default)
@@ -65,6 +72,12 @@ struct tool_config {
     std::vector<variable_config> variables;
     std::optional<launch_config> launch;
     std::optional<std::string> connect; ///< endpoint of a running tool, e.g. "tcp:otherhost:5555"
+    std::optional<in_process_config> in_process;
+    /// FIP_TRANSPORT=unix|tcp (or launch.transport): always a process; in-process or unset: in-process when the FMU
+    /// has a library and FIP_ISOLATE does not name the instance.
+    bool process_forced = false;
+    /// FIP_ISOLATE: instance names (comma-separated) that run as processes; "all" for every one.
+    std::vector<std::string> isolate;
     tuning tune;
 };
 

@@ -10,6 +10,7 @@
 #include <unordered_map>
 
 #include "adas/fip/frame.h"
+#include "adas/fip/in_process.h"
 
 namespace adas::fip {
 
@@ -328,12 +329,27 @@ namespace detail {
 
 class session {
 public:
-    session(tool& t, connection& c, const std::optional<std::string>& secret) : tool_(t), conn_(c), secret_(secret) {}
+    session(tool& t, const std::optional<std::string>& secret) : tool_(t), secret_(secret)
+    {
+        tool_.declared_variables();
+        tool_.logs_->attach(false);
+    }
+    ~session() { tool_.logs_->detach(); }
+    session(const session&) = delete;
+    session& operator=(const session&) = delete;
 
-    void run()
+    /// Answers commands from `conn` until `cfree` has been answered.
+    void run(connection& conn)
     {
         try {
-            loop();
+            for (;;) {
+                conn.receive_frame(command_, forever);
+                out_.clear();
+                const bool done = handle(command_, out_);
+                conn.send_encoded(out_);
+                if (!refused_.empty()) throw authentication_error(refused_);
+                if (done) return;
+            }
         } catch (const authentication_error&) {
             throw;
         } catch (const adas::error& e) {
@@ -345,44 +361,35 @@ public:
         }
     }
 
-private:
-    void loop()
+    /// Answers one command: appends the queued log frames and the answer's frame to `out`. True after `cfree`.
+    /// A refused peer (authentication) leaves the reason in refused().
+    bool handle(std::string_view command, std::string& out)
     {
-        tool_.declared_variables();
-        tool_.logs_->attach(false);
-        struct detach_guard {
-            log_queue& q;
-            ~detach_guard() { q.detach(); }
-        } guard{*tool_.logs_};
-        for (;;) {
-            conn_.receive_frame(command_, forever);
-            answer_.clear();
-            context_ = nullptr;
-            bool done = false;
-            std::string refused;
-            try {
-                done = dispatch(command_);
-            } catch (const authentication_error& e) {
-                fail(status::fatal, e.what());
-                refused = e.what();
-            } catch (const discard_error& e) {
-                fail(status::discard, e.what());
-            } catch (const fatal_error& e) {
-                fail(status::fatal, e.what());
-            } catch (const std::exception& e) {
-                fail(status::error, e.what());
-            } catch (...) {
-                fail(status::error, "unknown exception (not derived from std::exception)");
-            }
-            out_.clear();
-            if (!secret_ || authenticated_) tool_.logs_->drain_into(out_); // nothing for a peer not yet proven
-            append_frame(out_, answer_);
-            conn_.send_encoded(out_);
-            if (!refused.empty()) throw authentication_error(refused);
-            if (done) return;
+        answer_.clear();
+        context_ = nullptr;
+        bool done = false;
+        try {
+            done = dispatch(command);
+        } catch (const authentication_error& e) {
+            fail(status::fatal, e.what());
+            refused_ = e.what();
+        } catch (const discard_error& e) {
+            fail(status::discard, e.what());
+        } catch (const fatal_error& e) {
+            fail(status::fatal, e.what());
+        } catch (const std::exception& e) {
+            fail(status::error, e.what());
+        } catch (...) {
+            fail(status::error, "unknown exception (not derived from std::exception)");
         }
+        if (!secret_ || authenticated_) tool_.logs_->drain_into(out); // nothing for a peer not yet proven
+        append_frame(out, answer_);
+        return done;
     }
 
+    const std::string& refused() const noexcept { return refused_; }
+
+private:
     enum class phase { connected, instantiated, initializing, stepping, terminated };
 
     struct saved {
@@ -747,13 +754,12 @@ private:
         "does not support FMU state (fmi2GetFMUstate/SetFMUstate): the tool does not override save_state()";
 
     tool& tool_;
-    connection& conn_;
     phase phase_ = phase::connected;
     bool hello_done_ = false;
     const std::optional<std::string>& secret_;
     bool challenged_ = false, authenticated_ = false;
     nonce adapter_nonce_{}, tool_nonce_{};
-    std::string command_, answer_, out_;
+    std::string command_, answer_, out_, refused_;
     // What the stub is doing, for failure messages; built into text only on failure (no allocation per step).
     static constexpr const char* step_context = "step";
     const char* context_ = nullptr;
@@ -774,8 +780,39 @@ void serve_connection(tool& t, connection& conn) { serve_connection(t, conn, std
 
 void serve_connection(tool& t, connection& conn, const std::optional<std::string>& secret)
 {
-    detail::session s(t, conn, secret);
-    s.run();
+    detail::session s(t, secret);
+    s.run(conn);
+}
+
+// --- in-process sessions ------------------------------------------------------------------------------------------
+
+struct in_process_session::state {
+    explicit state(tool& t) : s(t, no_secret) {}
+    static inline const std::optional<std::string> no_secret{};
+    detail::session s;
+    frame_decoder decoder;
+    std::string command;
+};
+
+in_process_session::in_process_session(std::unique_ptr<tool> t)
+    : tool_(std::move(t)), state_(std::make_unique<state>(*tool_))
+{
+}
+
+in_process_session::~in_process_session() = default;
+
+bool in_process_session::exchange(std::string_view frames, std::string& answers)
+{
+    bool done = false;
+    while (!frames.empty()) {
+        frames.remove_prefix(state_->decoder.feed(frames));
+        if (!state_->decoder.has_frame()) break;
+        state_->decoder.take(state_->command);
+        done = state_->s.handle(state_->command, answers) || done;
+    }
+    if (!state_->decoder.idle())
+        throw frame_error("the adapter sent an incomplete FIP frame to the in-process tool '" + tool_->name() + "'");
+    return done;
 }
 
 // --- the executable ----------------------------------------------------------------------------------------------

@@ -498,6 +498,7 @@ struct launch_options {
     std::optional<std::string> transport; ///< unix | tcp
     std::optional<std::string> connect;   ///< endpoint of a running tool instead of launching one
     std::optional<std::string> working_dir;
+    std::optional<std::string> in_process_library; ///< the tool built as an in-process library (in_process.h)
 };
 
 /// The argv a tool built on the FIP stub library expects when none is given: where to connect.
@@ -588,6 +589,29 @@ json fip_json(const package_spec& p, const std::string& guid, const launch_optio
             throw package_error("transport '" + transport + "' is unknown (use unix or tcp)");
         launch["transport"] = transport;
         j["launch"] = launch;
+        if (o.in_process_library) {
+            // The same arguments, without the endpoint an in-process tool has no use for.
+            json ip_args = json::array();
+            for (std::size_t k = 0; k < args.size(); ++k) {
+                if (args[k] == "--fip" && k + 1 < args.size() && args[k + 1] == "${FIP_ENDPOINT}") {
+                    ++k;
+                    continue;
+                }
+                ip_args.push_back(args[k]);
+            }
+            json ip;
+            const fs::path lib = fs::absolute(*o.in_process_library).lexically_normal();
+            if (o.bundle_tool) {
+                if (!fs::is_regular_file(lib))
+                    throw package_error("--bundle-tool: " + lib.string() + " is not a file (build the library first)");
+                fs::copy_file(lib, out_dir / "resources" / lib.filename(), fs::copy_options::overwrite_existing);
+                ip["library"] = lib.filename().string(); // relative: inside the resources
+            } else {
+                ip["library"] = lib.string();
+            }
+            ip["args"] = ip_args;
+            j["in_process"] = ip;
+        }
     }
     if (p.timeouts.is_object()) j["timeouts"] = p.timeouts;
     return j;
@@ -612,14 +636,17 @@ void write_if_changed(const fs::path& file, const std::string& content)
 const char* usage =
     "usage: fip-package --variables LIST.json --out DIR [--name NAME] [--model-identifier ID]\n"
     "                   [--tool PATH [--bundle-tool]] [--arg A]... [--env K=V]... [--transport unix|tcp]\n"
-    "                   [--working-dir DIR] [--connect ENDPOINT] [--print-guid]\n"
+    "                   [--working-dir DIR] [--connect ENDPOINT] [--in-process LIBRARY] [--print-guid]\n"
     "Writes DIR/modelDescription.xml and DIR/resources/fip.json of a FIP tool-coupling FMU (docs/fip.md).\n"
     "  --name NAME      the model name (default: the list's \"name\"); also the default model identifier\n"
     "  --tool PATH      the tool executable (overrides the list's tool.command; stored as an absolute path)\n"
     "  --bundle-tool    copy the tool into DIR/resources/ and start it from there (a movable .fmu)\n"
     "  --arg A          append A to the tool's arguments (${FIP_ENDPOINT}, ${FMU_RESOURCES} are substituted)\n"
     "  --env K=V        set K in the tool's environment\n"
-    "  --connect EP     couple to a running tool at EP (tcp:host:port or unix:/path) instead of launching one\n";
+    "  --connect EP     couple to a running tool at EP (tcp:host:port or unix:/path) instead of launching one\n"
+    "  --in-process LIBRARY  the tool also built as an in-process library (ADAS_FIP_TOOL_MODULE): the adapter\n"
+    "                   loads it into the importer's process unless FIP_TRANSPORT=unix|tcp or FIP_ISOLATE ask\n"
+    "                   for a process\n";
 
 } // namespace
 
@@ -647,6 +674,7 @@ int main(int argc, char** argv)
             else if (a == "--transport") o.transport = value();
             else if (a == "--working-dir") o.working_dir = value();
             else if (a == "--connect") o.connect = value();
+            else if (a == "--in-process") o.in_process_library = value();
             else if (a == "--print-guid") print_guid = true;
             else if (a == "--help" || a == "-h") {
                 std::cout << usage;

@@ -52,6 +52,8 @@ struct run_args {
     std::vector<std::string> record;
     unsigned threads = 0;
     std::string algorithm = "jacobi";
+    std::string schedule = "auto";
+    std::vector<std::string> isolate; ///< --isolate: components whose tools run as processes
     bool realtime = false;
     double speed = 1.0;
     bool fmu_log = false;
@@ -107,6 +109,13 @@ int run_command(run_args& a)
     adas::master::execution_options opt;
     opt.algorithm = a.algorithm;
     opt.threads = a.threads;
+    opt.how = adas::master::parse_schedule(a.schedule);
+    if (!a.isolate.empty()) {
+        // Read by the FIP adapter at fmi2Instantiate (docs/fip.md, "In-process tools").
+        std::string list;
+        for (const auto& n : a.isolate) list += (list.empty() ? "" : ",") + n;
+        ::setenv("FIP_ISOLATE", list.c_str(), 1);
+    }
     if (!a.step.empty()) {
         try {
             opt.base_step = adas::parse_duration(a.step);
@@ -239,6 +248,11 @@ int main(int argc, char** argv)
                     "all outputs, or the .ssd's record annotation); +GLOB adds to the outputs, e.g. '+driver.path_*'");
     run->add_option("--threads", ra.threads, "Worker threads for Jacobi (0 = one per core)");
     run->add_option("--algorithm", ra.algorithm, "Master algorithm")->check(CLI::IsMember({"jacobi", "gauss-seidel"}));
+    run->add_option("--schedule", ra.schedule, "Jacobi: auto (inline unless a step is long, then on its own thread; "
+                    "default), inline (everything on the master's thread) or overlap (every FMU on its own thread)")
+        ->check(CLI::IsMember({"auto", "inline", "overlap"}));
+    run->add_option("--isolate", ra.isolate, "Run this component's tool as a process, not inside adas-cosim "
+                    "(repeatable; 'all' for every tool; FIP_TRANSPORT=unix does the same for all)");
     run->add_flag("--realtime", ra.realtime, "Pace the run to wall-clock time and count overruns");
     run->add_option("--speed", ra.speed, "With --realtime: simulated seconds per wall second")->check(adas::cli::positive());
     run->add_option("--decimate", ra.decimation, "Write every Nth base step to the CSV")->check(adas::cli::whole_at_least(1));

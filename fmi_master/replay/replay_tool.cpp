@@ -15,6 +15,7 @@
 
 #include "adas/core/csv_line.h"
 #include "adas/core/error.h"
+#include "adas/fip/in_process.h"
 #include "adas/fip/tool.h"
 
 namespace {
@@ -157,6 +158,8 @@ private:
 };
 
 } // namespace
+
+ADAS_FIP_TOOL_MODULE(replay_tool, "replay", 0)
 
 int main(int argc, char** argv)
 {

@@ -361,7 +361,7 @@ void execution::build(const ssp::system_structure& system)
             if (indeg[t] > 0) --indeg[t];
     }
 
-    algorithm_ = make_algorithm(options_.algorithm, options_.threads);
+    algorithm_ = make_algorithm(options_.algorithm, options_.threads, options_.how);
 }
 
 probe execution::make_probe(std::size_t si, const fmi::scalar_variable& v)

@@ -34,13 +34,15 @@ void run_summary::finished(const execution& ex, const std::string& error)
     // As the product defines it: wall time per simulated time (< 1 is faster than real time).
     j["real_time_factor"] = simulated > 0 ? wall / simulated : 0.0;
     json fmus = json::object();
-    for (const auto& s : ex.model().slaves) {
+    for (std::size_t i = 0; i < ex.model().slaves.size(); ++i) {
+        const auto& s = ex.model().slaves[i];
         json f;
         f["step_multiple"] = s.step_multiple;
         f["steps"] = s.stats.steps;
         f["mean_do_step_us"] = s.stats.steps ? 1e-3 * static_cast<double>(s.stats.total_ns) / static_cast<double>(s.stats.steps) : 0.0;
         f["max_do_step_us"] = 1e-3 * static_cast<double>(s.stats.max_ns);
         f["asynchronous"] = s.fmu->asynchronous();
+        f["schedule"] = ex.algo().schedule_of(i);
         fmus[s.name] = f;
     }
     j["fmus"] = fmus;

@@ -32,6 +32,7 @@ function(adas_adapter_test name)
 endfunction()
 adas_adapter_test(test_adapter test_adapter.cpp)
 adas_adapter_test(test_adapter_failures test_adapter_failures.cpp)
+adas_adapter_test(test_adapter_in_process test_adapter_in_process.cpp)
 adas_adapter_test(test_adapter_package test_adapter_package.cpp)
 adas_adapter_test(test_e2e test_e2e.cpp)
 # Fault injection through adas-cosim: SIGKILL, garbage, disk full (docs/failure.md).

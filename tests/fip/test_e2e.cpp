@@ -192,3 +192,39 @@ TEST(EndToEnd, ToolsExitWhenTheMasterIsKilled)
     EXPECT_FALSE(test::alive(tool));
     ::kill(tool, SIGKILL); // should it still run, do not leave it behind
 }
+
+TEST(EndToEnd, CityScdIsTheSameInProcessAndInProcessesWhateverTheSchedule)
+{
+    // The product's own tools (traffic, vehicle, vp) loaded into adas-cosim, as processes, and under every schedule
+    // of the master: the same results.csv, byte for byte (docs/fip.md "In-process tools", docs/master.md
+    // "Scheduling by cost").
+    test::temp_dir dir;
+    const fs::path ssd = fs::path(ADAS_TEST_SOURCE_DIR) / "scenarios" / "city_scd.ssd";
+    const std::string args = "--stop 3 --param traffic.scale=0.04 --fmu-log";
+    struct variant {
+        const char* name;
+        const char* env;
+        const char* extra;
+    };
+    const variant variants[] = {{"in_process", "", ""},
+                                {"processes", "FIP_TRANSPORT=unix", ""},
+                                {"inline", "", "--schedule inline"},
+                                {"overlap_isolated_traffic", "", "--schedule overlap --isolate traffic"}};
+    std::string reference;
+    for (const auto& v : variants) {
+        const auto r = test::run_command(run_cosim(v.env, ssd, dir / v.name, args + " " + v.extra));
+        ASSERT_EQ(r.exit_code, 0) << v.name << ":\n" << r.output;
+        const std::size_t processes = test::logged_tool_pids(r.output).size();
+        const std::string name = v.name;
+        const std::size_t expected = name == "processes" ? 3u : name == "overlap_isolated_traffic" ? 1u : 0u;
+        EXPECT_EQ(processes, expected) << name << ": tool processes (traffic, vehicle and vp; traffic only; none)";
+        std::ifstream in(dir / v.name / "results.csv", std::ios::binary);
+        const std::string csv((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+        ASSERT_GT(csv.size(), 10000u) << v.name;
+        if (reference.empty()) {
+            reference = csv;
+        } else {
+            EXPECT_TRUE(csv == reference) << v.name << " differs from in_process";
+        }
+    }
+}

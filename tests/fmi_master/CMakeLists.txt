@@ -11,7 +11,7 @@ function(adas_master_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
 endfunction()
 adas_master_test(test_execution test_execution.cpp)
-adas_master_test(test_thread_pool test_thread_pool.cpp)
+adas_master_test(test_step_thread test_step_thread.cpp)
 
 adas_master_test(test_model_description test_model_description.cpp)
 adas_master_test(test_fmu_package test_fmu_package.cpp)

@@ -286,6 +286,52 @@ TEST(Execution, JacobiIsBitIdenticalForAnyThreadCount)
     }
 }
 
+TEST(Execution, EveryScheduleGivesTheSameResults)
+{
+    temp_dir d;
+    auto ssd = wide_system().write(d);
+    master::execution_options one;
+    one.threads = 1;
+    one.how = master::schedule::inline_all;
+    const auto reference = run(ssd, one);
+    ASSERT_EQ(reference.rows.size(), 251u);
+    for (auto how : {master::schedule::automatic, master::schedule::inline_all, master::schedule::overlapped}) {
+        for (unsigned threads : {1u, 2u}) {
+            master::execution_options opt;
+            opt.threads = threads;
+            opt.how = how;
+            const auto t = run(ssd, opt);
+            ASSERT_EQ(t.rows.size(), reference.rows.size());
+            for (std::size_t r = 0; r < t.rows.size(); ++r)
+                ASSERT_EQ(t.rows[r], reference.rows[r]) << "schedule " << int(how) << ", threads " << threads << ", row " << r;
+        }
+    }
+}
+
+TEST(Execution, TheScheduleOfEachFmuIsReported)
+{
+    temp_dir d;
+    auto sys = ssp::load_system_structure(wide_system().write(d));
+    for (auto how : {master::schedule::automatic, master::schedule::inline_all, master::schedule::overlapped}) {
+        master::execution_options opt;
+        opt.threads = 2;
+        opt.how = how;
+        master::execution ex(sys, opt);
+        ex.initialize();
+        for (int k = 0; k < 30; ++k) ex.step();
+        for (std::size_t i = 0; i < ex.model().slaves.size(); ++i) {
+            const auto& s = ex.model().slaves[i];
+            const std::string_view got = ex.algo().schedule_of(i);
+            if (how == master::schedule::overlapped) EXPECT_EQ(got, "overlapped") << s.name;
+            else if (s.fmu->asynchronous() && how == master::schedule::automatic) EXPECT_EQ(got, "asynchronous") << s.name;
+            else EXPECT_EQ(got, "inline") << s.name << ": a step of microseconds stays on the master's thread";
+        }
+    }
+    EXPECT_EQ(master::parse_schedule("auto"), master::schedule::automatic);
+    EXPECT_EQ(master::parse_schedule("overlap"), master::schedule::overlapped);
+    EXPECT_THROW(master::parse_schedule("parallel"), adas::error);
+}
+
 TEST(Execution, AsynchronousFmuGivesTheSameResultAsSynchronous)
 {
     temp_dir d;

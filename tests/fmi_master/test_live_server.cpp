@@ -117,13 +117,13 @@ std::size_t connected_clients(const live::live_server& server)
     return server.clients();
 }
 
-/// clock.time → gain (k = 2), 10 ms steps, stopping at 600 s: longer than any test, which ends it by cancelling.
+/// clock.time → gain (k = 2), 10 ms steps, stopping at 100000 s: longer than any test, which ends it by cancelling (unpaced, 10⁷ steps take seconds).
 std::filesystem::path clock_into_gain(const temp_dir& d)
 {
     ssd_builder b;
     b.component("clock", "clock").component("gain", "gain", 1, {{"k", "2"}});
     b.connect("clock.time", "gain.u");
-    b.stop = 600;
+    b.stop = 100000;
     b.base_step = "0.01";
     return b.write(d);
 }
@@ -719,7 +719,7 @@ TEST(LiveView, FramesOfARunFollowTheDocumentAndAPauseHoldsSimulatedTime)
     ASSERT_FALSE(running.is_null());
     EXPECT_EQ(running["type"], "frame");
     EXPECT_EQ(running["system"], "test");
-    EXPECT_DOUBLE_EQ(running["stop"].get<double>(), 600.0);
+    EXPECT_DOUBLE_EQ(running["stop"].get<double>(), 100000.0);
     EXPECT_DOUBLE_EQ(running["speed"].get<double>(), 1.0);
     EXPECT_GT(running["frame"].get<int>(), 1);
     EXPECT_GT(running["steps"].get<int>(), 0);

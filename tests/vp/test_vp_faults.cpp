@@ -80,14 +80,17 @@ std::vector<pid_t> my_children()
     return out;
 }
 
-/// The vp tool adas-cosim started (the adapter logs "started tool pid N" with --fmu-log) is gone, and nothing
-/// was orphaned.
+/// The vp tool adas-cosim started (the adapter logs "started tool pid N" with --fmu-log) is gone — or it ran
+/// inside adas-cosim (in-process, the default) — and nothing was orphaned.
 void expect_nothing_left(const std::string& output)
 {
     std::smatch m;
-    ASSERT_TRUE(std::regex_search(output, m, std::regex("started tool pid ([0-9]+)"))) << output;
-    const pid_t tool = static_cast<pid_t>(std::stol(m[1]));
-    EXPECT_NE(::kill(tool, 0), 0) << "the vp tool " << tool << " still runs";
+    if (std::regex_search(output, m, std::regex("started tool pid ([0-9]+)"))) {
+        const pid_t tool = static_cast<pid_t>(std::stol(m[1]));
+        EXPECT_NE(::kill(tool, 0), 0) << "the vp tool " << tool << " still runs";
+    } else {
+        EXPECT_NE(output.find("loaded the tool 'vp' (in-process"), std::string::npos) << output;
+    }
     for (pid_t orphan : my_children()) {
         ADD_FAILURE() << "orphan process " << orphan;
         ::kill(orphan, SIGKILL);
@@ -128,10 +131,16 @@ protected:
 
 TEST_F(VpFaults, FirmwareFaultInACoSimulationStopsTheRunWithTheVecuAndPc)
 {
+  // The VP in adas-cosim's process (the default) and as a process of its own: the same report.
+  for (const char* isolate : {"", "--isolate vp"}) {
+    SCOPED_TRACE(*isolate ? "tool process" : "in-process");
     adas::vp::test::temp_dir d;
     const auto image = adas::vp::load_elf(adas::vp::test::firmware("fault_late"));
     const auto t0 = clock_type::now();
-    const auto r = run_vp_fmu(d, {{"brake_ecu", "fault_late"}}, 1.0);
+    const auto r = run_vp_fmu(d, {{"brake_ecu", "fault_late"}}, 1.0, "1ms", isolate);
+    if (*isolate) {
+        EXPECT_NE(r.output.find("started tool pid"), std::string::npos) << r.output;
+    }
     EXPECT_LT(clock_type::now() - t0, 30s);
     EXPECT_EQ(r.exit_code, 1) << r.output;
     // The data abort comes 20 ms into the run, in the step [20 ms, 22 ms].
@@ -148,6 +157,7 @@ TEST_F(VpFaults, FirmwareFaultInACoSimulationStopsTheRunWithTheVecuAndPc)
     uart << std::ifstream(d / "out" / "brake_ecu.uart").rdbuf(); // the platform's UART file, in the run's folder
     EXPECT_NE(uart.str().find("about to fault"), std::string::npos) << "the UART file is kept: " << uart.str();
     expect_nothing_left(r.output);
+  }
 }
 
 TEST_F(VpFaults, EcuHungWithInterruptsMaskedRunsOnToTheTimeLimit)

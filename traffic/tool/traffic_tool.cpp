@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "adas/fip/in_process.h"
 #include "adas/fip/tool.h"
 #include "adas/traffic/traffic_simulation.h"
 
@@ -194,6 +195,9 @@ private:
 };
 
 } // namespace
+
+// libsumo holds one simulation per process.
+ADAS_FIP_TOOL_MODULE(traffic_tool, "traffic", 1)
 
 int main(int argc, char** argv)
 {

@@ -7,6 +7,7 @@
 #include <memory>
 #include <string>
 
+#include "adas/fip/in_process.h"
 #include "adas/fip/tool.h"
 #include "adas/vehicle/vehicle_simulation.h"
 
@@ -192,6 +193,8 @@ private:
 };
 
 } // namespace
+
+ADAS_FIP_TOOL_MODULE(vehicle_tool, "vehicle", 0)
 
 int main(int argc, char** argv)
 {

@@ -3,7 +3,8 @@
 // compiled into every executable that links adas_vp (an INTERFACE source of adas_systemc).
 #include <cstdio>
 
-extern "C" int sc_main(int, char*[])
+// Default visibility: an in-process VP library (hidden by default) must still offer it to libsystemc.so.
+extern "C" __attribute__((visibility("default"))) int sc_main(int, char*[])
 {
     std::fprintf(stderr, "sc_main called: this program drives SystemC from its own main()\n");
     return 1;

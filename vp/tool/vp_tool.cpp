@@ -23,6 +23,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "adas/fip/in_process.h"
 #include "adas/fip/tool.h"
 #include "adas/vp/can.h"
 #include "adas/vp/can_log.h"
@@ -531,6 +532,23 @@ private:
 };
 
 } // namespace
+
+#ifdef ADAS_FIP_MODULE
+namespace {
+/// The in-process VP takes the arguments of the executable's FMU command line: --dbc FILE.
+std::unique_ptr<fip::tool> make_vp_tool(const std::vector<std::string>& args)
+{
+    std::string dbc_file = ADAS_DEFAULT_DBC;
+    for (std::size_t k = 0; k < args.size(); ++k) {
+        if (args[k] == "--dbc" && k + 1 < args.size()) dbc_file = args[++k];
+        else throw error("unknown argument '" + args[k] + "' (the in-process VP takes --dbc FILE)");
+    }
+    return std::make_unique<vp_tool>(vp::dbc::load(dbc_file), dbc_file);
+}
+} // namespace
+#endif
+// SystemC holds one simulation context per process: one in-process VP at a time.
+ADAS_FIP_MODULE_ENTRY("vp", make_vp_tool, 1)
 
 int main(int argc, char** argv)
 {

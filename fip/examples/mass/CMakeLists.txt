@@ -10,6 +10,12 @@ adas_add_tool_fmu(mass VARIABLES ${CMAKE_CURRENT_SOURCE_DIR}/mass.json TOOL fip-
 # The same tool over TCP loopback and bundled into its .fmu (movable to another machine of this kind).
 adas_add_tool_fmu(mass_tcp VARIABLES ${CMAKE_CURRENT_SOURCE_DIR}/mass.json TOOL fip-mass-tool TRANSPORT tcp)
 adas_add_tool_fmu(mass_bundled VARIABLES ${CMAKE_CURRENT_SOURCE_DIR}/mass.json TOOL fip-mass-tool BUNDLE_TOOL)
+# And loaded into the importer's process (docs/fip.md, "In-process tools"); mass.fmu stays a process for the
+# tests of process behaviour.
+adas_add_tool_module(fip-mass-fip SOURCES mass_tool.cpp LIBRARIES adas_fip)
+target_include_directories(fip-mass-fip PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(fip-mass-fip PRIVATE -ffp-contract=off)
+adas_add_tool_fmu(mass_inproc VARIABLES ${CMAKE_CURRENT_SOURCE_DIR}/mass.json TOOL fip-mass-tool IN_PROCESS fip-mass-fip)
 
 adas_add_fmu(mass_native
   MODEL_DESCRIPTION ${CMAKE_CURRENT_SOURCE_DIR}/mass_native.xml.in

@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <string>
 
+#include "adas/fip/in_process.h"
 #include "adas/fip/tool.h"
 #include "mass_dynamics.h"
 
@@ -60,6 +61,8 @@ private:
 };
 
 } // namespace
+
+ADAS_FIP_TOOL_MODULE(mass_tool, "mass", 0)
 
 int main(int argc, char** argv)
 {

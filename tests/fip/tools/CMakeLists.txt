@@ -14,3 +14,11 @@ adas_add_tool_fmu(echo_crash VARIABLES ${echo} TOOL fip-test-tool ARGS --crash-a
 adas_add_tool_fmu(echo_hang VARIABLES ${echo} TOOL fip-test-tool ARGS --hang-at 0.5)
 adas_add_tool_fmu(echo_garbage VARIABLES ${echo} TOOL fip-test-tool ARGS --garbage-at 0.5)
 adas_add_tool_fmu(echo_exit_at_start VARIABLES ${echo} TOOL fip-test-tool ARGS --exit-at-start)
+# In-process (docs/fip.md "In-process tools"; tests/fip/test_adapter_in_process.cpp): the echo as a library, once
+# more allowing one instance per process, and failing with an exception at t = 0.5 s.
+adas_add_tool_module(fip-test-fip SOURCES fip_test_tool.cpp LIBRARIES adas_fip)
+adas_add_tool_module(fip-test-once-fip SOURCES fip_test_tool.cpp LIBRARIES adas_fip DEFINITIONS ECHO_MAX_INSTANCES=1)
+adas_add_tool_fmu(echo_inproc VARIABLES ${echo} TOOL fip-test-tool IN_PROCESS fip-test-fip)
+adas_add_tool_fmu(echo_once VARIABLES ${echo} TOOL fip-test-tool IN_PROCESS fip-test-once-fip)
+adas_add_tool_fmu(echo_throw VARIABLES ${echo} TOOL fip-test-tool IN_PROCESS fip-test-fip ARGS --throw-at 0.5)
+adas_add_tool_fmu(echo_slow VARIABLES ${echo} TOOL fip-test-tool IN_PROCESS fip-test-fip ARGS --spin-us 400)

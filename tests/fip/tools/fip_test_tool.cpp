@@ -6,6 +6,9 @@
 //   --exit-at-start  print an error and exit 3 before connecting (a tool that dies at start-up)
 //   --work-us N      sleep N µs in every step (a tool that computes; lets overlapped steps show)
 //   --spin-us N      busy-wait N µs in every step
+//   --throw-at T     throw adas::error in that step (a tool's own error: fmi2Error with its message)
+// Also built as the in-process libraries libfip-test-fip.so and libfip-test-once-fip.so (one instance per process),
+// which take --work-us, --spin-us and --throw-at.
 #include <unistd.h>
 
 #include <chrono>
@@ -17,12 +20,13 @@
 #include <string>
 #include <thread>
 
+#include "adas/fip/in_process.h"
 #include "adas/fip/tool.h"
 
 namespace {
 
 struct misbehaviour {
-    std::optional<double> crash_at, hang_at, garbage_at;
+    std::optional<double> crash_at, hang_at, garbage_at, throw_at;
     long work_us = 0, spin_us = 0;
 };
 
@@ -66,6 +70,8 @@ public:
             std::fflush(stderr);
             conn->send_raw("HTTP/1.1 200 OK\r\n\r\n\x01\x02garbage");
         }
+        if (m_.throw_at && now >= *m_.throw_at - 1e-12)
+            throw adas::error("failing on purpose at t=" + std::to_string(now) + " (--throw-at)");
         if (m_.work_us > 0) std::this_thread::sleep_for(std::chrono::microseconds(m_.work_us));
         if (m_.spin_us > 0) {
             const auto until = std::chrono::steady_clock::now() + std::chrono::microseconds(m_.spin_us);
@@ -104,7 +110,35 @@ double number(const char* option, const char* text)
     return v;
 }
 
+#ifdef ADAS_FIP_MODULE
+std::unique_ptr<adas::fip::tool> make_echo(const std::vector<std::string>& args)
+{
+    misbehaviour m;
+    for (std::size_t i = 0; i < args.size(); ++i) {
+        // In the importer's process: a bad value is an exception, not exit().
+        const std::string option = args[i];
+        const auto num = [&] {
+            char* end = nullptr;
+            const std::string v = i + 1 < args.size() ? args[++i] : "";
+            const double x = std::strtod(v.c_str(), &end);
+            if (v.empty() || *end) throw adas::error(option + " needs a number, got '" + v + "'");
+            return x;
+        };
+        if (args[i] == "--work-us") m.work_us = static_cast<long>(num());
+        else if (args[i] == "--spin-us") m.spin_us = static_cast<long>(num());
+        else if (args[i] == "--throw-at") m.throw_at = num();
+        else throw adas::error("unknown argument '" + args[i] + "' (the in-process echo takes --work-us, --spin-us, --throw-at)");
+    }
+    return std::make_unique<echo_tool>(m);
+}
+#endif
+
 } // namespace
+
+#ifndef ECHO_MAX_INSTANCES
+#define ECHO_MAX_INSTANCES 0
+#endif
+ADAS_FIP_MODULE_ENTRY("echo", make_echo, ECHO_MAX_INSTANCES)
 
 int main(int argc, char** argv)
 {
@@ -124,6 +158,7 @@ int main(int argc, char** argv)
         else if (a == "--garbage-at") m.garbage_at = number("--garbage-at", value), ++i;
         else if (a == "--work-us") m.work_us = static_cast<long>(number("--work-us", value)), ++i;
         else if (a == "--spin-us") m.spin_us = static_cast<long>(number("--spin-us", value)), ++i;
+        else if (a == "--throw-at") m.throw_at = number("--throw-at", value), ++i;
         else if (a == "--exit-at-start") {
             std::fprintf(stderr, "fip-test-tool: exiting at start-up on purpose (--exit-at-start)\n");
             return 3;

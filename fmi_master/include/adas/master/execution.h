@@ -17,6 +17,7 @@ namespace adas::master {
 struct execution_options {
     std::string algorithm = "jacobi";      ///< "jacobi" | "gauss-seidel"
     unsigned threads = 0;                  ///< 0: one per core
+    schedule how = schedule::automatic;    ///< Jacobi: inline, overlapped or by measured cost
     std::optional<sim_duration> base_step; ///< default: the .ssd's annotation, else the FMUs' smallest default step, else 1 ms
     std::optional<double> stop_time;       ///< seconds; default: the .ssd's stopTime, else the FMUs' largest, else 1 s
     std::vector<std::string> parameters;   ///< "component.variable=value", applied after the .ssd's
