@@ -203,7 +203,27 @@ TEST(BenchRun, QuickFillsEveryRow)
         EXPECT_GE(row["lane_rms_m"].get<double>(), 0);
         EXPECT_LE(row["gear_samples_differing"].get<int>(), 501);
     }
-    EXPECT_GE(doc["targets"].size(), 7u);
+    // f: the 200-vehicle runs in-process and as processes under each schedule give the same results.csv; the other
+    // sections of issue 24 have their numbers.
+    const auto& f = s["f_coupling"];
+    ASSERT_EQ(f["city_scd"].size(), 5u);
+    int compared = 0;
+    for (const auto& row : f["city_scd"]) {
+        EXPECT_GT(row["vehicles_mean"].get<double>(), 100) << row["setting"];
+        if (row["same_results_as_default"].is_string()) continue; // another setting
+        ++compared;
+        EXPECT_TRUE(row["same_results_as_default"].get<bool>()) << row["setting"];
+    }
+    EXPECT_EQ(compared, 4);
+    EXPECT_EQ(f["city_scd"][0]["schedules"]["traffic"], "asynchronous") << "tools as processes";
+    EXPECT_NE(f["city_scd"][2]["schedules"]["traffic"], "asynchronous") << "in-process, inline";
+    EXPECT_GT(f["vp_cost"]["us_per_simulated_ms"].get<double>(), 0);
+    EXPECT_NEAR(f["vp_cost"]["us_per_simulated_ms"].get<double>(), f["vp_cost"]["mean_do_step_us"].get<double>() / 2, 1e-9);
+    ASSERT_EQ(f["own_network"].size(), 4u);
+    for (const auto& row : f["own_network"])
+        EXPECT_NEAR(row["cosim_over_sumo"].get<double>(), row["cosim_wall_s"].get<double>() / row["sumo_wall_s"].get<double>(), 1e-9);
+    EXPECT_GT(f["stress"]["vehicles_mean"].get<double>(), 1000);
+    EXPECT_GE(doc["targets"].size(), 12u);
 
     // The markdown: every table row as wide as its header, no empty cell.
     std::istringstream md(read_text(md_file));

@@ -314,8 +314,12 @@ void cpu::on_block(std::uint64_t addr, std::uint32_t size)
 
 bool cpu::interrupt_unmasked() const
 {
+    // The lines first: once the handler has acknowledged its device no line is high, and the CPSR (a call through
+    // libunicorn's register dispatch, ≈ 50 ns) is not read at every block of the rest of the handler.
+    const bool irq = irq_in.level(), fiq = fiq_in.level();
+    if (!irq && !fiq) return false;
     const std::uint32_t cpsr = read_register(UC_ARM_REG_CPSR);
-    return (irq_in.level() && !(cpsr & cpsr_i)) || (fiq_in.level() && !(cpsr & cpsr_f));
+    return (irq && !(cpsr & cpsr_i)) || (fiq && !(cpsr & cpsr_f));
 }
 
 std::uint64_t cpu::bus_access(const mmio_region& r, bool write, std::uint64_t offset, unsigned size, std::uint64_t value)
