@@ -68,7 +68,9 @@ function(adas_add_tool_fmu name)
   set(binary ${root}/binaries/linux64/${id}.so)
   add_custom_command(OUTPUT ${binary}
     COMMAND ${CMAKE_COMMAND} -E make_directory ${root}/binaries/linux64
-    COMMAND ${CMAKE_COMMAND} -E copy $<TARGET_FILE:fip_adapter> ${binary}
+    # Without its debug information (10 MB → 1 MB): every run unpacks every FMU, and inflating four 10 MB adapters
+    # cost ≈ 0.3 s of each adas-cosim start. build/lib/fip_adapter.so keeps it for the debugger.
+    COMMAND ${CMAKE_OBJCOPY} --strip-debug $<TARGET_FILE:fip_adapter> ${binary}
     DEPENDS fip_adapter $<TARGET_FILE:fip_adapter> VERBATIM)
 
   set(resource_copies)
