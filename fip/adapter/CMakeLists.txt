@@ -1,6 +1,7 @@
 # The generic FIP adapter FMU (docs/fip.md): one shared library, copied unchanged into every tool FMU by
 # adas_add_tool_fmu (cmake/fip_fmu.cmake). fip_adapter_core holds everything but the C API so tests can use it.
 add_library(fip_adapter_core STATIC tool_config.cpp tool_process.cpp step_collector.cpp tool_gate.cpp tool_link.cpp
+  tool_coupling.cpp
   adapter_instance.cpp)
 target_include_directories(fip_adapter_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/fmi_master/include)
 target_link_libraries(fip_adapter_core PUBLIC adas_fip nlohmann_json::nlohmann_json Threads::Threads ${CMAKE_DL_LIBS})

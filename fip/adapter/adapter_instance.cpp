@@ -17,8 +17,6 @@
 #include "step_collector.h"
 #include "tool_gate.h"
 
-extern char** environ;
-
 namespace adas::fip::adapter {
 
 namespace fs = std::filesystem;
@@ -48,8 +46,6 @@ std::string seconds_text(double s)
     return buf;
 }
 
-std::string seconds_text(milliseconds ms) { return seconds_text(static_cast<double>(ms.count()) / 1000.0); }
-
 std::int64_t to_ns(double seconds) { return static_cast<std::int64_t>(std::llround(seconds * 1e9)); }
 
 /// The worse of two statuses (fmi2Pending is not a result here).
@@ -67,20 +63,6 @@ const char* causality_text(fip::causality c)
     case fip::causality::independent: return "the independent variable";
     }
     return "a variable";
-}
-
-/// A file name part that is safe in a temporary directory name.
-std::string file_safe(const std::string& s)
-{
-    std::string out;
-    for (char c : s.substr(0, 24)) out += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
-    return out.empty() ? "tool" : out;
-}
-
-milliseconds remaining(clock::time_point deadline)
-{
-    const auto left = std::chrono::duration_cast<milliseconds>(deadline - clock::now());
-    return left.count() > 0 ? left : milliseconds(0);
 }
 
 /// A saved FMU state: the tool's id for it, and where the adapter's clock was.
@@ -131,10 +113,9 @@ void instance::start(const std::string& guid, const std::string& resource_locati
         throw error("GUID " + guid + " does not match " + config_.guid + " in " + config_.file.string() +
                     " (modelDescription.xml and resources/fip.json come from different packagings; rebuild the FMU)");
     build_variable_table();
-    if (!open_in_process()) {
-        if (config_.launch) launch_tool();
-        else connect_tool();
-    }
+    tool_ = std::make_unique<tool_coupling>(config_, name_, [this](fmi2Status st, const char* category,
+                                                                 const std::string& message) { log(st, category, message); });
+    round_trips_ += tool_->round_trips();
     handshake(guid, resource_location);
     queue_start_values();
     started_ = true;
@@ -173,196 +154,6 @@ int instance::find(value_type t, fmi2ValueReference vr) const
     return it == sparse_.end() ? -1 : it->second;
 }
 
-void instance::launch_tool()
-{
-    const launch_config& launch = *config_.launch;
-    const tuning& tune = config_.tune;
-
-    // A private directory for the socket and the tool's output. Unix socket paths are limited to 107 bytes.
-    std::string templ = (fs::temp_directory_path() / ("fip-" + file_safe(config_.model_name) + "-XXXXXX")).string();
-    if (templ.size() + std::strlen("/tool.sock") > 100) templ = "/tmp/fip-XXXXXX";
-    if (!::mkdtemp(templ.data()))
-        throw error("cannot create a temporary directory '" + templ + "': " + std::strerror(errno) +
-                    " (set TMPDIR to a writable directory)");
-    temp_dir_ = templ;
-
-    const endpoint where = launch.transport == "tcp" ? endpoint::tcp("127.0.0.1", 0)
-                                                     : endpoint::unix_socket((temp_dir_ / "tool.sock").string());
-    listener lst(where);
-    endpoint_text_ = lst.local_endpoint().to_string();
-
-    const std::map<std::string, std::string> substitutions = {
-        {"FMU_RESOURCES", config_.resources.string()}, {"FIP_ENDPOINT", endpoint_text_}, {"FIP_INSTANCE", name_}};
-    tool_process::options o;
-    for (const auto& a : launch.command) o.argv.push_back(expand(a, substitutions));
-    fs::path program = o.argv.front();
-    if (program.is_relative() && o.argv.front().find('/') != std::string::npos)
-        program = config_.resources / program; // "bin/tool" means inside the FMU's resources
-    o.argv.front() = program.lexically_normal().string();
-    // A tool bundled in the .fmu: zip extraction drops the mode bits (our importer writes 0644), so restore x.
-    const std::string res = config_.resources.string() + "/";
-    if (o.argv.front().rfind(res, 0) == 0 && ::access(o.argv.front().c_str(), X_OK) != 0)
-        ::chmod(o.argv.front().c_str(), 0755);
-
-    std::map<std::string, std::string> env;
-    for (char** e = environ; e && *e; ++e) {
-        const char* eq = std::strchr(*e, '=');
-        if (eq) env[std::string(*e, static_cast<std::size_t>(eq - *e))] = eq + 1;
-    }
-    env["FIP_ENDPOINT"] = endpoint_text_;
-    env["FIP_INSTANCE"] = name_;
-    for (const auto& [k, v] : launch.env) env[k] = expand(v, substitutions);
-    // The per-launch secret goes in the environment, which only the tool's own user can read (/proc/<pid>/environ
-    // is 0400), never in the command line every process can see. The stub removes it from its environment.
-    secret_ = random_secret();
-    env["FIP_SECRET"] = *secret_;
-    env.erase("FIP_SECRET_FILE"); // the importer's connect-mode secret is not this tool's
-    for (const auto& [k, v] : env) o.env.push_back(k + "=" + v);
-
-    if (!launch.working_dir.empty()) {
-        fs::path wd = expand(launch.working_dir, substitutions);
-        if (wd.is_relative()) wd = config_.resources / wd;
-        o.working_dir = wd.string();
-    }
-    if (!tune.inherit_stderr) o.log_file = temp_dir_ / "tool.log";
-    if (!tune.tool_cpus.empty()) {
-        static std::atomic<unsigned> launched{0}; // round-robin over the tools this process starts
-        o.cpu = tune.tool_cpus[launched.fetch_add(1) % tune.tool_cpus.size()];
-    }
-
-    exe_name_ = fs::path(o.argv.front()).filename().string();
-    tool_name_ = exe_name_;
-    try {
-        process_ = std::make_unique<tool_process>(o);
-    } catch (const error& e) {
-        throw error(std::string(e.what()) + "; the command comes from " + config_.file.string() + " (launch.command)");
-    }
-    std::string command_line;
-    for (const auto& a : o.argv) command_line += (command_line.empty() ? "" : " ") + a;
-    log(fmi2OK, "logFip", "started tool pid " + std::to_string(process_->pid()) + ": " + command_line);
-
-    // Wait for the tool to connect and prove it knows the secret, watching it: a tool that dies at start-up (bad
-    // command line, missing library) is reported at once with its exit status and output, not after the time-out.
-    // Anyone else who connects meanwhile is refused and logged, and the wait goes on.
-    connection_options co;
-    co.spin = tune.spin;
-    const auto deadline = clock::now() + tune.startup;
-    std::size_t refused = 0;
-    std::string last_refusal;
-    tool_gate gate(lst, &*secret_, co, process_->pid(), [&](challenge& c) {
-        ++refused;
-        const std::string who = c.peer().describe();
-        if (c.answered_failure() && c.peer().belongs_to(process_->pid()))
-            throw error(tool_label() + " cannot authenticate to the adapter on " + endpoint_text_ + ": " + c.why() +
-                        tool_output());
-        last_refusal = who + ": " + c.why();
-        log(fmi2Warning, "logStatusWarning",
-            "fmi2Instantiate: refused a connection to " + endpoint_text_ + " from " + who + ": " + c.why() +
-                ". It is not the tool this FMU started (an intruder?); still waiting for " + tool_label());
-    });
-    const auto refusals = [&] {
-        if (refused == 0) return std::string();
-        return " (meanwhile " + std::to_string(refused) + " connection(s) were refused, the last from " +
-               last_refusal + ")";
-    };
-    for (;;) {
-        if (auto admitted = gate.wait(std::min(milliseconds(20), remaining(deadline)))) {
-            link_ = std::make_unique<socket_link>(std::move(admitted->conn()));
-            tool_name_ = admitted->hello().tool_name;
-            prove_ = admitted->prove_payload();
-            for (const auto& l : admitted->early_logs()) {
-                const log_reply r = read_log(l);
-                log(static_cast<fmi2Status>(r.status), r.category.c_str(), r.message);
-            }
-            ++round_trips_; // chello and cauth
-            gate.refuse_waiting("it had not answered the challenge when the tool did");
-            break;
-        }
-        if (const auto& st = process_->poll())
-            throw error(tool_label() + " " + st->text() + " before connecting to the adapter" + refusals() +
-                        tool_output());
-        if (clock::now() >= deadline)
-            throw error(tool_label() + " did not connect to " + endpoint_text_ + " within " +
-                        seconds_text(tune.startup) +
-                        " s (the limit is FIP_CONNECT_TIMEOUT or timeouts.connect_s in fip.json; a tool built on "
-                        "adas::fip::serve connects to --fip ENDPOINT or $FIP_ENDPOINT)" + refusals() + tool_output());
-    }
-}
-
-bool instance::open_in_process()
-{
-    if (!config_.in_process || config_.process_forced) return false;
-    for (const auto& n : config_.isolate)
-        if (n == "all" || n == name_) return false;
-    if (config_.launch && (!config_.launch->env.empty() || !config_.launch->working_dir.empty())) {
-        log(fmi2OK, "logFip", "the tool runs as a process: fip.json gives it its own environment or working "
-                              "directory, which an in-process tool cannot have");
-        return false;
-    }
-    const std::map<std::string, std::string> substitutions = {{"FMU_RESOURCES", config_.resources.string()},
-                                                              {"FIP_INSTANCE", name_}};
-    std::vector<std::string> args;
-    for (const auto& a : config_.in_process->args) args.push_back(expand(a, substitutions));
-    try {
-        auto link = std::make_unique<in_process_link>(config_.in_process->library, args);
-        tool_name_ = link->tool_name();
-        link_ = std::move(link);
-    } catch (const in_process_busy& e) {
-        log(fmi2OK, "logFip", std::string(e.what()) + ": starting it as a process");
-        return false;
-    }
-    in_process_ = true;
-    exe_name_ = config_.in_process->library.filename().string();
-    endpoint_text_ = "in-process";
-    // The socket path's `chello` goes out with the tool gate; here it travels with `cinst`.
-    payload_.clear();
-    append_hello(payload_);
-    queue_frame(payload_);
-    hello_pending_ = true;
-    log(fmi2OK, "logFip", "loaded " + tool_label() + " into this process");
-    return true;
-}
-
-void instance::connect_tool()
-{
-    const endpoint where = endpoint::parse(*config_.connect);
-    endpoint_text_ = where.to_string();
-    tool_name_ = endpoint_text_;
-    connection_options co;
-    co.spin = config_.tune.spin;
-    const auto deadline = clock::now() + config_.tune.startup;
-    connection c;
-    try {
-        c = fip::connect(where, config_.tune.startup, co);
-    } catch (const error& e) {
-        throw error(std::string(e.what()) + " (" + config_.file.string() +
-                    " says the tool is already running there: start it with --fip-listen " + endpoint_text_ + ")");
-    }
-    // A tool started by hand shares a secret with the FMU only if the user gave both the same file.
-    if (config_.tune.secret_file) {
-        try {
-            secret_ = read_secret_file(*config_.tune.secret_file);
-        } catch (const error& e) {
-            throw error(std::string("FIP_SECRET_FILE: ") + e.what());
-        }
-    }
-    peer_info who = identify_peer(c);
-    challenge ch(std::move(c), std::move(who), secret_ ? &*secret_ : nullptr);
-    if (ch.wait(remaining(deadline)) != challenge::state::admitted)
-        throw error("refused the peer at " + endpoint_text_ + ": " + ch.why() +
-                    (secret_ ? " (it is not the tool, or it was given another secret: FIP_SECRET_FILE here, "
-                               "--fip-secret-file there)"
-                             : ""));
-    link_ = std::make_unique<socket_link>(std::move(ch.conn()));
-    tool_name_ = ch.hello().tool_name;
-    prove_ = ch.prove_payload();
-    ++round_trips_;
-    log(fmi2OK, "logFip",
-        "connected to the tool at " + endpoint_text_ +
-            (secret_ ? ", authenticated with FIP_SECRET_FILE"
-                     : " without authentication (no FIP_SECRET_FILE: any process there could pose as the tool)"));
-}
-
 void instance::handshake(const std::string& guid, const std::string& resource_location)
 {
     // `chello` (and the challenge) went out when the tool connected; the adapter's proof travels with `cinst`.
@@ -372,16 +163,23 @@ void instance::handshake(const std::string& guid, const std::string& resource_lo
     cmd.resource_uri = resource_location;
     cmd.logging_on = logging_on_.load(std::memory_order_relaxed);
     for (const auto& v : vars_) cmd.variables.push_back({v.config.type, v.config.vr, v.config.causality, v.config.name});
-    if (!prove_.empty()) queue_frame(prove_);
+    // Over a socket `chello` (and the challenge) went out when the tool connected; in-process it travels here.
+    const bool hello = tool_->in_process();
+    const std::string& prove = tool_->prove_payload();
+    if (hello) {
+        payload_.clear();
+        append_hello(payload_);
+        queue_frame(payload_);
+    }
+    if (!prove.empty()) queue_frame(prove);
     payload_.clear();
     append_command(payload_, cmd);
     queue_frame(payload_);
-    const fmi2Status st = hello_pending_    ? exchange("fmi2Instantiate", {verb::hello, verb::inst}, config_.tune.startup)
-                          : prove_.empty() ? exchange("fmi2Instantiate", {verb::inst}, config_.tune.startup)
-                                           : exchange("fmi2Instantiate", {verb::prove, verb::inst}, config_.tune.startup);
-    hello_pending_ = false;
+    const fmi2Status st = hello            ? exchange("fmi2Instantiate", {verb::hello, verb::inst}, config_.tune.startup)
+                          : prove.empty() ? exchange("fmi2Instantiate", {verb::inst}, config_.tune.startup)
+                                          : exchange("fmi2Instantiate", {verb::prove, verb::inst}, config_.tune.startup);
     if (st >= fmi2Error) throw already_logged{};
-    log(fmi2OK, "logFip", "coupled to " + tool_label() + " on " + endpoint_text_);
+    log(fmi2OK, "logFip", "coupled to " + tool_label() + " on " + tool_->endpoint());
 }
 
 void instance::queue_start_values()
@@ -426,13 +224,8 @@ void instance::queue_start_values()
 instance::~instance()
 {
     if (!started_) {
-        // fmi2Instantiate failed and said why: stop what was started, quietly.
+        // fmi2Instantiate failed and said why: stop what was started, quietly (the coupling's destructor).
         close_connection();
-        if (process_) process_->stop(milliseconds(200));
-        if (!temp_dir_.empty()) {
-            std::error_code ec;
-            fs::remove_all(temp_dir_, ec);
-        }
         return;
     }
     const milliseconds grace = config_.tune.shutdown;
@@ -446,8 +239,8 @@ instance::~instance()
             std::this_thread::sleep_for(std::chrono::milliseconds(1));
         }
         if (!step_done_.load(std::memory_order_acquire)) {
-            if (process_) ::kill(-process_->pid(), SIGKILL);
-            else if (link_) link_->shutdown_send();
+            if (tool_process* p = tool_->process()) ::kill(-p->pid(), SIGKILL);
+            else tool_->link().shutdown_send();
             if (config_.tune.async == async_mode::poll) {
                 step_deadline_ = clock::now() + grace;
                 collect_step(true);
@@ -466,12 +259,12 @@ instance::~instance()
         reader_wake_.notify_one();
         reader_.join();
     }
-    if (link_ && link_->is_open() && phase_ != phase::failed) {
+    if (tool_->link().is_open() && phase_ != phase::failed) {
         // Ask politely; the stub answers afree, closes the connection and exits.
         try {
             payload_.clear();
             append_simple_command(payload_, verb::free);
-            link_->send_frame(payload_);
+            tool_->link().send_frame(payload_);
             bool got = false;
             read_answer(verb::free, clock::now() + grace, true, got);
         } catch (const std::exception&) { // the tool is going anyway; how it ended is reported below
@@ -480,10 +273,10 @@ instance::~instance()
     close_connection(); // EOF for a tool that did not get or answer cfree
     log(fmi2OK, "logFip",
         "round trips: " + std::to_string(round_trips_) + " for " + std::to_string(steps_) + " steps");
-    if (process_) {
-        const auto& st = process_->wait_for(grace);
+    if (tool_process* p = tool_->process()) {
+        const auto& st = p->wait_for(grace);
         if (!st) {
-            const exit_status forced = process_->stop(grace);
+            const exit_status forced = p->stop(grace);
             log(fmi2Warning, "logStatusWarning",
                 "fmi2FreeInstance: " + tool_label() + " did not exit within " + seconds_text(grace) +
                     " s after the connection was closed; it was stopped (it " + forced.text() + ")" + tool_output());
@@ -492,11 +285,7 @@ instance::~instance()
         } else {
             log(fmi2OK, "logFip", tool_label() + " " + st->text());
         }
-        process_.reset();
-    }
-    if (!temp_dir_.empty()) {
-        std::error_code ec;
-        fs::remove_all(temp_dir_, ec);
+        tool_->release_process();
     }
 }
 
@@ -515,23 +304,9 @@ fmi2Status instance::unsupported(const char* function, const char* why)
     return fmi2Error;
 }
 
-std::string instance::tool_label() const
-{
-    if (in_process_) return "the tool '" + tool_name_ + "' (in-process, " + exe_name_ + ")";
-    if (!process_) return "the tool at " + endpoint_text_;
-    std::string label = "the tool '" + tool_name_ + "' (";
-    if (tool_name_ != exe_name_) label += exe_name_ + ", ";
-    return label + "pid " + std::to_string(process_->pid()) + ")";
-}
+std::string instance::tool_label() const { return tool_ ? tool_->label() : "the tool"; }
 
-std::string instance::tool_output() const
-{
-    if (!process_) return {};
-    if (config_.tune.inherit_stderr) return " (its output went to the importer's stderr: FIP_TOOL_STDERR=inherit)";
-    const std::string tail = process_->log_tail(2048);
-    if (tail.empty()) return " (the tool wrote nothing to stdout or stderr)";
-    return ". The tool's last output:\n" + tail;
-}
+std::string instance::tool_output() const { return tool_ ? tool_->output() : std::string(); }
 
 std::string instance::time_text() const { return "t=" + seconds_text(static_cast<double>(time_ns_) * 1e-9) + " s"; }
 
@@ -601,9 +376,8 @@ fmi2Status instance::read_answer(verb v, clock::time_point deadline, bool blocki
 {
     got = false;
     for (;;) {
-        if (!link_) throw connection_closed("the connection to the tool is closed");
-        if (blocking) link_->receive_frame(rx_, remaining(deadline));
-        else if (!link_->poll_frame(rx_)) return fmi2OK;
+        if (blocking) tool_->link().receive_frame(rx_, remaining(deadline));
+        else if (!tool_->link().poll_frame(rx_)) return fmi2OK;
         switch (classify_reply(rx_)) {
         case reply_kind::log: {
             const log_reply l = read_log(rx_);
@@ -632,8 +406,7 @@ fmi2Status instance::exchange(const char* function, std::initializer_list<verb> 
     fmi2Status worst = fmi2OK;
     ++round_trips_;
     try {
-        if (!link_) throw connection_closed("the connection to the tool is closed");
-        link_->send_encoded(tx_);
+        tool_->link().send_encoded(tx_);
         tx_.clear();
         std::size_t n = 0;
         for (verb v : expected) {
@@ -657,7 +430,7 @@ fmi2Status instance::exchange(const char* function, std::initializer_list<verb> 
         failure_ = "the tool reported fmi2Fatal during " + std::string(function);
         failure_where_ = tool_label() + " reported fmi2Fatal in " + function + " at " + time_text();
         close_connection();
-        if (process_) process_->stop(config_.tune.shutdown);
+        if (tool_process* p = tool_->process()) p->stop(config_.tune.shutdown);
         if (phase_ != phase::pending) phase_ = phase::failed;
         tool_lost_ = true;
     }
@@ -675,7 +448,7 @@ fmi2Status instance::lose_tool(const char* function, loss kind, const std::strin
         break;
     case loss::closed: {
         std::optional<exit_status> how;
-        if (process_) how = process_->wait_for(milliseconds(1000)); // it closed the socket: it is dying
+        if (tool_process* p = tool_->process()) how = p->wait_for(milliseconds(1000)); // it closed the socket: it is dying
         if (how) msg += tool_label() + " " + how->text() + " (" + what + ")";
         else msg += tool_label() + " closed the connection (" + what + ")";
         break;
@@ -684,7 +457,7 @@ fmi2Status instance::lose_tool(const char* function, loss kind, const std::strin
     case loss::local: msg += "the master could not wait for " + tool_label() + ": " + what + "; the tool was stopped"; break;
     }
     close_connection();
-    if (process_ && !process_->ended()) process_->stop(milliseconds(200));
+    if (tool_process* p = tool_->process(); p && !p->ended()) p->stop(milliseconds(200));
     msg += tool_output();
     failure_ = msg;
     failure_where_ = tool_label() + " was lost in " + function + " at " + time_text();
@@ -1016,7 +789,7 @@ fmi2Status instance::do_step(double t, double h)
     step_end_ns_ = t_ns + to_ns(h);
     if (t_ns != time_ns_) time_ns_ = t_ns; // messages name the step's start
 
-    const bool async = !in_process_ && callbacks_.stepFinished && config_.tune.async != async_mode::off;
+    const bool async = !tool_->in_process() && callbacks_.stepFinished && config_.tune.async != async_mode::off;
     if (!async) {
         const fmi2Status s = exchange("fmi2DoStep", {verb::step}, config_.tune.call,
                                       [&](cursor& c) { store_values(c, "fmi2DoStep"); });
@@ -1025,8 +798,7 @@ fmi2Status instance::do_step(double t, double h)
         return s;
     }
     try {
-        if (!link_) throw connection_closed("the connection to the tool is closed");
-        link_->send_encoded(tx_);
+        tool_->link().send_encoded(tx_);
         tx_.clear();
     } catch (const connection_closed& e) {
         return lose_tool("fmi2DoStep", loss::closed, e.what());
@@ -1043,7 +815,7 @@ fmi2Status instance::do_step(double t, double h)
         // Arm the socket in the process's collector: a system call, no thread to wake (step_collector.h).
         try {
             if (!collector_) collector_ = step_collector::acquire();
-            collector_->watch(this, link_->fd(), step_deadline_);
+            collector_->watch(this, tool_->link().fd(), step_deadline_);
         } catch (const std::exception& e) { // nothing the tool did: the collector could not be set up here
             phase_ = phase::stepping;
             return lose_tool("fmi2DoStep", loss::local, e.what());
@@ -1082,7 +854,7 @@ void instance::notify_step_finished()
 void instance::close_connection()
 {
     if (collector_) collector_->unregister(this); // before close(): the socket's number may be reused at once
-    if (link_) link_->close();
+    if (tool_) tool_->link().close();
 }
 
 bool instance::collect_step(bool blocking)
@@ -1102,7 +874,7 @@ bool instance::collect_step(bool blocking)
             failure_ = "the tool reported fmi2Fatal during fmi2DoStep";
             failure_where_ = tool_label() + " reported fmi2Fatal in fmi2DoStep at " + time_text();
             close_connection();
-            if (process_) process_->stop(config_.tune.shutdown);
+            if (tool_process* p = tool_->process()) p->stop(config_.tune.shutdown);
             tool_lost_ = true;
         }
     } catch (const timeout_error& e) {

@@ -20,8 +20,7 @@
 #include "adas/fip/values.h"
 #include "adas/fmi/fmi2.h"
 #include "tool_config.h"
-#include "tool_link.h"
-#include "tool_process.h"
+#include "tool_coupling.h"
 
 
 namespace adas::fip::adapter {
@@ -93,11 +92,6 @@ private:
     instance(std::string name, const fmi2CallbackFunctions& callbacks, bool logging_on);
     void start(const std::string& guid, const std::string& resource_location);
     void build_variable_table();
-    void launch_tool();
-    void connect_tool();
-    /// Loads the tool's library into this process when fip.json has one and nothing asks for a process; false
-    /// when the tool is to be started (or connected to) instead.
-    bool open_in_process();
     void handshake(const std::string& guid, const std::string& resource_location);
     void queue_start_values();
 
@@ -159,22 +153,14 @@ private:
     fmi2CallbackFunctions callbacks_{};
     std::atomic<bool> logging_on_{false};
     tool_config config_;
-    std::string tool_name_; ///< from `ahello`, else the executable's file name
-    std::string exe_name_;  ///< the executable's file name
-    std::filesystem::path temp_dir_;
-    std::unique_ptr<tool_process> process_;
-    std::string endpoint_text_;
-    std::optional<std::string> secret_; ///< launch: this launch's secret; connect: FIP_SECRET_FILE's, if given
-    std::string prove_;                 ///< the `cprove` payload for the admitted tool (empty: no authentication)
-    std::unique_ptr<tool_link> link_;
+    std::unique_ptr<tool_coupling> tool_; ///< how the tool is reached (its process, link, directory)
 
     std::vector<variable> vars_;
     std::vector<std::int32_t> dense_[4];                      ///< vr → index into vars_, per type (small vrs)
     std::unordered_map<std::uint64_t, std::int32_t> sparse_;  ///< (type, vr) → index, for the others
 
     bool started_ = false; ///< fmi2Instantiate succeeded
-    bool in_process_ = false;    ///< the tool is a library in this process (steps are synchronous)
-    bool hello_pending_ = false; ///< `chello` is queued with `cinst` (in-process)
+
     phase phase_ = phase::instantiated;
     std::string failure_;          ///< why the tool is gone (phase failed)
     std::string failure_where_;    ///< "the tool 'x' (pid n) was lost in fmi2DoStep at t=…", for later calls
