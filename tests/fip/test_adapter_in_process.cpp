@@ -1,7 +1,9 @@
 // In-process tools (docs/fip.md, "In-process tools"): the adapter loads the tool's library instead of starting it.
 // Same frames, same answers, bit for bit; no process; FIP_TRANSPORT / FIP_ISOLATE bring the process back; a
 // library that allows one instance per process gets a process for the second; a tool's exception is an fmi2Error.
+#include <algorithm>
 #include <cstring>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -158,14 +160,14 @@ TEST(InProcessTools, ASecondInstanceOfAOneInstanceLibraryRunsAsAProcess)
     o.logging_on = true;
     o.sink = logs.sink();
     auto pkg = open_fmu("echo_once");
-    fmi::fmu_instance first(pkg, "first", o);
+    auto first = std::make_unique<fmi::fmu_instance>(pkg, "first", o);
     EXPECT_EQ(tool_processes(), 0u);
     fmi::fmu_instance second(pkg, "second", o);
     EXPECT_EQ(tool_processes(), 1u);
     EXPECT_NE(logs.find("allows 1 instance(s) per process and this process already has them: starting it as a process"),
               "")
         << logs.all();
-    for (auto* e : {&first, &second}) {
+    for (auto* e : {first.get(), &second}) {
         e->setup_experiment(sim_time{}, std::nullopt);
         e->enter_initialization_mode();
         e->exit_initialization_mode();
@@ -176,10 +178,14 @@ TEST(InProcessTools, ASecondInstanceOfAOneInstanceLibraryRunsAsAProcess)
         fmi2Real y[1];
         e->get_real(y_vr, y);
         EXPECT_EQ(y[0], 7);
+        e->terminate();
     }
-    // Once the first is freed, its slot is free again.
-    first.terminate();
-    second.terminate();
+    // Once the first is freed, its place in this process is free again.
+    first.reset();
+    fmi::fmu_instance third(pkg, "third", o);
+    EXPECT_EQ(tool_processes(), 1u) << "only the second's process";
+    const std::string loaded = logs.find("(in-process, libfip-test-once-fip.so) into this process");
+    EXPECT_EQ(std::count(loaded.begin(), loaded.end(), '\n'), 2) << "the first and the third: " << logs.all();
 }
 
 TEST(InProcessTools, AToolsExceptionIsAnFmiErrorWithItsMessage)
