@@ -1,6 +1,7 @@
 // adas-cosim: the FMI 2.0 co-simulation master's command line.
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -113,7 +114,17 @@ int run_command(run_args& a)
     if (!a.isolate.empty()) {
         // Read by the FIP adapter at fmi2Instantiate (docs/fip.md, "In-process tools").
         std::string list;
-        for (const auto& n : a.isolate) list += (list.empty() ? "" : ",") + n;
+        for (const auto& n : a.isolate) {
+            const bool known = n == "all" || std::any_of(system.components.begin(), system.components.end(),
+                                                         [&](const auto& c) { return c.name == n; });
+            if (!known) {
+                std::string names;
+                for (const auto& c : system.components) names += (names.empty() ? "" : ", ") + c.name;
+                throw adas::error("--isolate " + n + ": the system has no component '" + n + "' (it has: " + names +
+                                  "; or give 'all')");
+            }
+            list += (list.empty() ? "" : ",") + n;
+        }
         ::setenv("FIP_ISOLATE", list.c_str(), 1);
     }
     if (!a.step.empty()) {

@@ -93,6 +93,30 @@ TEST(Cli, ExampleChainReproducesTheAnalyticResult)
     EXPECT_NEAR(s["final_values"]["integrator.x"].get<double>(), 0.9702, 1e-9);
 }
 
+TEST(Cli, ScheduleAndIsolateAreCheckedAndReported)
+{
+    temp_dir d;
+    const std::string ssd = std::string(ADAS_TEST_SOURCE_DIR) + "/scenarios/examples/chain.ssd";
+    auto r = run_command(cosim() + " run " + ssd + " --out " + (d / "inline").string() + " -q --schedule inline");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    auto s = read_json(d / "inline" / "summary.json");
+    for (const char* fmu : {"clock", "gain", "integrator"}) EXPECT_EQ(s["fmus"][fmu]["schedule"], "inline") << fmu;
+    r = run_command(cosim() + " run " + ssd + " --out " + (d / "overlap").string() + " -q --schedule overlap --threads 2");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    s = read_json(d / "overlap" / "summary.json");
+    for (const char* fmu : {"clock", "gain", "integrator"}) EXPECT_EQ(s["fmus"][fmu]["schedule"], "overlapped") << fmu;
+    EXPECT_EQ(read_csv(d / "inline" / "results.csv"), read_csv(d / "overlap" / "results.csv"));
+
+    r = run_command(cosim() + " run " + ssd + " --out " + (d / "bad").string() + " -q --schedule parallel");
+    EXPECT_NE(r.exit_code, 0);
+    EXPECT_NE(r.output.find("--schedule"), std::string::npos) << r.output;
+    r = run_command(cosim() + " run " + ssd + " --out " + (d / "bad").string() + " -q --isolate traffic");
+    EXPECT_NE(r.exit_code, 0);
+    EXPECT_NE(r.output.find("--isolate traffic: the system has no component 'traffic' (it has: clock, gain, integrator"),
+              std::string::npos)
+        << r.output;
+}
+
 TEST(Cli, ThirdPartyStyleFmuReproducesItsOwnResult)
 {
     // dahlquist is written like another tool's export (no shared code with our framework): x' = -k x by forward
