@@ -38,6 +38,7 @@ set_target_properties(civetweb::civetweb PROPERTIES IMPORTED_LOCATION ${CIVETWEB
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(adas_sanitize) # ADAS_SANITIZE=address;undefined|thread, before any target
+include(adas_allocator) # ADAS_ALLOCATOR=jemalloc|system
 include(adas_fmu)
 include(fip_fmu)
 include(adas_test_nets)

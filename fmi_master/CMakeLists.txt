@@ -33,6 +33,7 @@ add_executable(adas-cosim cli/main.cpp cli/sweep.cpp cli/child_process.cpp cli/j
 # adas_road_network and adas_sumo_config read .net.xml and .sumocfg files without ODE or SUMO (the scenario command).
 target_link_libraries(adas-cosim PRIVATE adas_master adas_live adas_road_network adas_sumo_config CLI11::CLI11
   nlohmann_json::nlohmann_json pugixml::pugixml)
+adas_use_allocator(adas-cosim)
 target_compile_definitions(adas-cosim PRIVATE ADAS_SUMO_NETS_DIR="${PROJECT_BINARY_DIR}/sumo_nets"
   ADAS_SCENARIO_TEMPLATE_DIR="${PROJECT_SOURCE_DIR}/scenarios" ADAS_SC_DIR="${PROJECT_SOURCE_DIR}/ecu_apps/sc"
   ADAS_DEFAULT_FMU_DIR="${ADAS_FMU_DIR}" ADAS_CATALOGUE_DIR="${PROJECT_SOURCE_DIR}/scenarios/catalogue")

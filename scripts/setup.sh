@@ -21,6 +21,8 @@ packages=(
   python3 python3-matplotlib
   # traffic (SUMO with libsumo/libtraci), vehicle (ODE, Eigen)
   sumo sumo-tools libeigen3-dev libode-dev
+  # jemalloc for adas-cosim and the traffic tool: SUMO allocates on every step (cmake/adas_allocator.cmake)
+  libjemalloc-dev
   # virtual platform and firmware
   libsystemc-dev libunicorn-dev gcc-arm-none-eabi libnewlib-arm-none-eabi gdb-multiarch qemu-system-arm
   # CAN traces: log2asc/canplayer read the candump files of the CAN bus (tests)

@@ -28,6 +28,7 @@ target_compile_definitions(adas_traffic PUBLIC ADAS_SUMO_HOME="${ADAS_SUMO_HOME}
 if(TARGET adas_fip)
   add_executable(adas-traffic-tool tool/traffic_tool.cpp)
   target_link_libraries(adas-traffic-tool PRIVATE adas_traffic adas_fip)
+  adas_use_allocator(adas-traffic-tool)
   adas_add_tool_module(adas-traffic-fip SOURCES tool/traffic_tool.cpp LIBRARIES adas_traffic adas_fip)
 endif()
 

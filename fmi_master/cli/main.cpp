@@ -34,6 +34,11 @@
 
 namespace fs = std::filesystem;
 
+#ifdef ADAS_ALLOCATOR_JEMALLOC
+#define ADAS_ALLOCATOR_NAME "jemalloc"
+#else
+#define ADAS_ALLOCATOR_NAME "glibc malloc"
+#endif
 #ifndef ADAS_UNICORN_BUILD
 #define ADAS_UNICORN_BUILD "none (built without the virtual platform)"
 #endif
@@ -241,7 +246,7 @@ int main(int argc, char** argv)
     CLI::App app{"adas-cosim — FMI 2.0 co-simulation master for virtual ADAS prototyping"};
     app.require_subcommand(1);
     app.set_version_flag("--version", std::string("adas-cosim " ADAS_VERSION "\nlibunicorn (vp-run, adas-vp-tool): ") +
-                                          ADAS_UNICORN_BUILD);
+                                          ADAS_UNICORN_BUILD + "\nheap allocator: " ADAS_ALLOCATOR_NAME);
 
     run_args ra;
     auto* run = app.add_subcommand("run", "Run an SSP system (.ssd) and write results.csv and summary.json");

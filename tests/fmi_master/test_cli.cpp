@@ -117,6 +117,17 @@ TEST(Cli, ScheduleAndIsolateAreCheckedAndReported)
         << r.output;
 }
 
+TEST(Cli, VersionNamesTheHeapAllocatorInUse)
+{
+    const auto r = run_command(cosim() + " --version");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const bool jemalloc = r.output.find("heap allocator: jemalloc") != std::string::npos;
+    EXPECT_TRUE(jemalloc || r.output.find("heap allocator: glibc malloc") != std::string::npos) << r.output;
+    // What the binary says is what its process maps.
+    const auto maps = run_command("ldd " + cosim());
+    EXPECT_EQ(maps.output.find("libjemalloc") != std::string::npos, jemalloc) << maps.output;
+}
+
 TEST(Cli, ThirdPartyStyleFmuReproducesItsOwnResult)
 {
     // dahlquist is written like another tool's export (no shared code with our framework): x' = -k x by forward
