@@ -1,6 +1,7 @@
 #include "adas/vp/can.h"
 
 #include <algorithm>
+#include <array>
 #include <cstdio>
 
 #include "adas/core/error.h"
@@ -9,17 +10,22 @@ namespace adas::vp {
 
 namespace {
 
-/// The bits of a frame from SOF to the end of the CRC sequence, before stuffing (true = recessive 1).
+/// The bits of a frame from SOF to the end of the CRC sequence, before stuffing (true = recessive 1). At most
+/// 1 + 32 + 6 + 64 + 15 = 118 bits: a fixed array, no allocation (the bus computes this for every frame it carries).
 class bit_pattern {
 public:
+    static constexpr unsigned capacity = 128;
     void put(std::uint32_t value, unsigned width)
     {
-        for (unsigned i = width; i-- > 0;) bits_.push_back(((value >> i) & 1u) != 0);
+        for (unsigned i = width; i-- > 0;) bits_[size_++] = ((value >> i) & 1u) != 0;
     }
-    const std::vector<bool>& bits() const { return bits_; }
+    const bool* begin() const { return bits_.data(); }
+    const bool* end() const { return bits_.data() + size_; }
+    unsigned size() const { return size_; }
 
 private:
-    std::vector<bool> bits_;
+    std::array<bool, capacity> bits_{};
+    unsigned size_ = 0;
 };
 
 void check(const can_frame& f)
@@ -60,7 +66,7 @@ bit_pattern head_of(const can_frame& f)
     return p;
 }
 
-std::uint16_t crc15(const std::vector<bool>& bits)
+std::uint16_t crc15(const bit_pattern& bits)
 {
     std::uint16_t crc = 0;
     for (bool b : bits) {
@@ -76,16 +82,16 @@ constexpr unsigned unstuffed_tail_bits = 1 + 1 + 1 + 7 + 3;
 
 } // namespace
 
-std::uint16_t can_frame_crc(const can_frame& frame) { return crc15(head_of(frame).bits()); }
+std::uint16_t can_frame_crc(const can_frame& frame) { return crc15(head_of(frame)); }
 
 unsigned can_frame_bits(const can_frame& frame)
 {
     auto p = head_of(frame);
-    p.put(crc15(p.bits()), 15);
+    p.put(crc15(p), 15);
     // A stuff bit (the complement) follows every run of 5 equal bits; it starts the next run itself.
     unsigned stuffed = 0, run = 0;
     bool last = false;
-    for (bool b : p.bits()) {
+    for (bool b : p) {
         if (run > 0 && b == last) {
             ++run;
         } else {
@@ -98,7 +104,7 @@ unsigned can_frame_bits(const can_frame& frame)
             run = 1;
         }
     }
-    return static_cast<unsigned>(p.bits().size()) + stuffed + unstuffed_tail_bits;
+    return p.size() + stuffed + unstuffed_tail_bits;
 }
 
 std::uint64_t can_arbitration_key(const can_frame& f)
