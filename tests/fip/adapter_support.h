@@ -183,6 +183,14 @@ inline fmi2ValueReference vr_of(const fmi::fmu_instance& fmu, const std::string&
     return v->vr;
 }
 
+/// fmi2SetupExperiment (start 0, no stop), then into and out of initialisation mode: ready to step.
+inline void initialize(fmi::fmu_instance& fmu)
+{
+    fmu.setup_experiment(sim_time{}, std::nullopt);
+    fmu.enter_initialization_mode();
+    fmu.exit_initialization_mode();
+}
+
 /// The mass model through `fmu`: 2 kg, damping 0.25, a sine force, `steps` steps of 1 ms; the positions.
 /// `check` sees the instance once it is made.
 inline std::vector<double> mass_run(std::shared_ptr<const fmi::fmu_package> fmu, fmi::instance_options o, int steps,

@@ -34,9 +34,7 @@ echo_trace run_echo(const std::string& fmu, const std::string& instance, test::l
     o.logging_on = true;
     o.sink = logs.sink();
     fmi::fmu_instance e(open_fmu(fmu), instance, o);
-    e.setup_experiment(sim_time{}, std::nullopt);
-    e.enter_initialization_mode();
-    e.exit_initialization_mode();
+    test::initialize(e);
     const fmi2ValueReference u_vr[] = {test::vr_of(e, "u")}, y_vr[] = {test::vr_of(e, "y")},
                              text_vr[] = {test::vr_of(e, "text")}, prefix_vr[] = {test::vr_of(e, "prefix")};
     const std::string prefix = std::string("a;b,c=d$#}*") + '\n' + "é";
@@ -87,9 +85,7 @@ TEST(InProcessTools, StepsAreSynchronousAndEveryTypeTravels)
     o.sink = logs.sink();
     fmi::fmu_instance e(open_fmu("echo_inproc"), "echo1", o);
     ASSERT_TRUE(e.asynchronous());
-    e.setup_experiment(sim_time{}, std::nullopt);
-    e.enter_initialization_mode();
-    e.exit_initialization_mode();
+    test::initialize(e);
     const fmi2ValueReference u_vr[] = {test::vr_of(e, "u")}, n_vr[] = {test::vr_of(e, "n")},
                              inc_vr[] = {test::vr_of(e, "inc")}, flag_vr[] = {test::vr_of(e, "flag")},
                              en_vr[] = {test::vr_of(e, "enable")};
@@ -168,9 +164,7 @@ TEST(InProcessTools, ASecondInstanceOfAOneInstanceLibraryRunsAsAProcess)
               "")
         << logs.all();
     for (auto* e : {first.get(), &second}) {
-        e->setup_experiment(sim_time{}, std::nullopt);
-        e->enter_initialization_mode();
-        e->exit_initialization_mode();
+        test::initialize(*e);
         const fmi2ValueReference u_vr[] = {test::vr_of(*e, "u")}, y_vr[] = {test::vr_of(*e, "y")};
         const fmi2Real u[] = {7};
         e->set_real(u_vr, u);
@@ -194,9 +188,7 @@ TEST(InProcessTools, AToolsExceptionIsAnFmiErrorWithItsMessage)
     fmi::instance_options o;
     o.sink = logs.sink();
     fmi::fmu_instance e(open_fmu("echo_throw"), "thrower", o);
-    e.setup_experiment(sim_time{}, std::nullopt);
-    e.enter_initialization_mode();
-    e.exit_initialization_mode();
+    test::initialize(e);
     sim_time t{};
     for (int k = 0; k < 50; ++k, t += 10ms) e.do_step(t, 10ms);
     try {
