@@ -48,6 +48,30 @@ namespace {
 std::atomic<bool> g_cancel{false};
 extern "C" void on_signal(int) { g_cancel.store(true); }
 
+/// A fatal signal in adas-cosim's process. With the tools loaded in-process (the default) it is as likely a tool's
+/// as the master's: say how to find out, then die of the same signal (the handler is reset: default action, core).
+extern "C" void on_fatal_signal(int sig)
+{
+    static const char text[] =
+        "\nadas-cosim: fatal signal in this process. The project's tools (traffic, vehicle, vp) run inside adas-cosim "
+        "by default: run again with --isolate all (or FIP_TRANSPORT=unix) to have a tool that crashed reported with "
+        "its output, and the results written so far kept (docs/fip.md \"In-process tools\")\n";
+    const ssize_t ignored = ::write(STDERR_FILENO, text, sizeof text - 1);
+    (void)ignored;
+    ::raise(sig);
+}
+
+void explain_fatal_signals()
+{
+#if !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__) // the sanitizers report these themselves
+    struct sigaction sa{};
+    sa.sa_handler = on_fatal_signal;
+    sa.sa_flags = SA_RESETHAND | SA_NODEFER;
+    sigemptyset(&sa.sa_mask);
+    for (int sig : {SIGSEGV, SIGBUS, SIGILL, SIGFPE, SIGABRT}) ::sigaction(sig, &sa, nullptr);
+#endif
+}
+
 struct run_args {
     std::string system;
     std::optional<double> stop;
@@ -243,6 +267,7 @@ int main(int argc, char** argv)
     // SIGXFSZ killing the master with its tools still running (docs/failure.md); from the first write on (the CSV
     // header is written before the run starts).
     std::signal(SIGXFSZ, SIG_IGN);
+    explain_fatal_signals();
     CLI::App app{"adas-cosim — FMI 2.0 co-simulation master for virtual ADAS prototyping"};
     app.require_subcommand(1);
     app.set_version_flag("--version", std::string("adas-cosim " ADAS_VERSION "\nlibunicorn (vp-run, adas-vp-tool): ") +

@@ -111,6 +111,30 @@ TEST(EndToEnd, CrashingToolStopsTheRunWithAClearErrorAndACompleteCsv)
     EXPECT_EQ(test::logged_tool_pids(r.output).size(), 1u);
 }
 
+TEST(EndToEnd, AToolCrashingInProcessTakesTheMasterDownAndSaysHowToIsolateIt)
+{
+    // The trade-off of in-process tools (docs/fip.md): no isolation. adas-cosim dies of the tool's signal, after
+    // saying how to run the tools as processes; with --isolate the same crash is a reported error.
+    test::temp_dir dir;
+    test::ssd_builder b;
+    b.component("clock", "clock").component("crasher", "echo_crash_inproc").connect("clock.time", "crasher.u");
+    b.stop = 1.0;
+    b.base_step = "0.01";
+    const auto ssd = b.write(dir);
+    const auto in_process = test::run_command(run_cosim("", ssd, dir / "in_process"));
+    EXPECT_EQ(in_process.exit_code, 128 + SIGABRT) << in_process.output;
+    EXPECT_NE(in_process.output.find("crashing on purpose at t=0.5"), std::string::npos) << in_process.output;
+    EXPECT_NE(in_process.output.find("adas-cosim: fatal signal in this process"), std::string::npos) << in_process.output;
+    EXPECT_NE(in_process.output.find("--isolate all"), std::string::npos) << in_process.output;
+
+    const auto isolated = test::run_command(run_cosim("", ssd, dir / "isolated", "--isolate crasher --fmu-log"));
+    EXPECT_EQ(isolated.exit_code, 1) << isolated.output;
+    EXPECT_NE(isolated.output.find("FMU 'crasher': fmi2DoStep failed at t=0.5 s with fmi2Error"), std::string::npos)
+        << isolated.output;
+    EXPECT_EQ(read_csv(dir / "isolated" / "results.csv").size(), 1u + 1u + 50u) << "header, initial row, 50 steps";
+    EXPECT_EQ(test::logged_tool_pids(isolated.output).size(), 1u);
+}
+
 TEST(EndToEnd, HungToolStopsTheRunAfterTheTimeout)
 {
     test::temp_dir dir;

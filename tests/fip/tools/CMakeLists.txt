@@ -22,3 +22,4 @@ adas_add_tool_fmu(echo_inproc VARIABLES ${echo} TOOL fip-test-tool IN_PROCESS fi
 adas_add_tool_fmu(echo_once VARIABLES ${echo} TOOL fip-test-tool IN_PROCESS fip-test-once-fip)
 adas_add_tool_fmu(echo_throw VARIABLES ${echo} TOOL fip-test-tool IN_PROCESS fip-test-fip ARGS --throw-at 0.5)
 adas_add_tool_fmu(echo_slow VARIABLES ${echo} TOOL fip-test-tool IN_PROCESS fip-test-fip ARGS --spin-us 400)
+adas_add_tool_fmu(echo_crash_inproc VARIABLES ${echo} TOOL fip-test-tool IN_PROCESS fip-test-fip ARGS --crash-at 0.5)

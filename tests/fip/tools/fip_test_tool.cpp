@@ -8,7 +8,7 @@
 //   --spin-us N      busy-wait N µs in every step
 //   --throw-at T     throw adas::error in that step (a tool's own error: fmi2Error with its message)
 // Also built as the in-process libraries libfip-test-fip.so and libfip-test-once-fip.so (one instance per process),
-// which take --work-us, --spin-us and --throw-at.
+// which take --work-us, --spin-us, --throw-at and --crash-at.
 #include <unistd.h>
 
 #include <chrono>
@@ -127,7 +127,8 @@ std::unique_ptr<adas::fip::tool> make_echo(const std::vector<std::string>& args)
         if (args[i] == "--work-us") m.work_us = static_cast<long>(num());
         else if (args[i] == "--spin-us") m.spin_us = static_cast<long>(num());
         else if (args[i] == "--throw-at") m.throw_at = num();
-        else throw adas::error("unknown argument '" + args[i] + "' (the in-process echo takes --work-us, --spin-us, --throw-at)");
+        else if (args[i] == "--crash-at") m.crash_at = num(); // abort() in the importer's process
+        else throw adas::error("unknown argument '" + args[i] + "' (the in-process echo takes --work-us, --spin-us, --throw-at, --crash-at)");
     }
     return std::make_unique<echo_tool>(m);
 }
