@@ -1,21 +1,17 @@
 #include "adapter_instance.h"
 
 #include <signal.h>
-#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
-#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <functional>
-#include <map>
 
 #include "adas/core/error.h"
 #include "step_collector.h"
-#include "tool_gate.h"
 
 namespace adas::fip::adapter {
 
@@ -37,13 +33,6 @@ int type_index(value_type t)
     case value_type::string: return 3;
     }
     return 0;
-}
-
-std::string seconds_text(double s)
-{
-    char buf[40];
-    std::snprintf(buf, sizeof buf, "%.10g", s);
-    return buf;
 }
 
 std::int64_t to_ns(double seconds) { return static_cast<std::int64_t>(std::llround(seconds * 1e9)); }
@@ -156,14 +145,14 @@ int instance::find(value_type t, fmi2ValueReference vr) const
 
 void instance::handshake(const std::string& guid, const std::string& resource_location)
 {
-    // `chello` (and the challenge) went out when the tool connected; the adapter's proof travels with `cinst`.
     inst_command cmd;
     cmd.instance_name = name_;
     cmd.guid = guid;
     cmd.resource_uri = resource_location;
     cmd.logging_on = logging_on_.load(std::memory_order_relaxed);
     for (const auto& v : vars_) cmd.variables.push_back({v.config.type, v.config.vr, v.config.causality, v.config.name});
-    // Over a socket `chello` (and the challenge) went out when the tool connected; in-process it travels here.
+    // Over a socket `chello` (and the challenge) went out when the tool connected, and the adapter's proof travels
+    // with `cinst`; in-process `chello` travels here.
     const bool hello = tool_->in_process();
     const std::string& prove = tool_->prove_payload();
     if (hello) {

@@ -124,6 +124,19 @@ std::chrono::milliseconds seconds_field(const json& obj, const char* key, const 
     return std::chrono::milliseconds(static_cast<std::int64_t>(std::ceil(obj[key].get<double>() * 1000.0)));
 }
 
+/// "a,b,,c" → {"a", "b", "", "c"} (empty items kept: the caller decides what they mean).
+std::vector<std::string> comma_list(const std::string& text)
+{
+    std::vector<std::string> out;
+    std::size_t begin = 0;
+    while (begin <= text.size()) {
+        const std::size_t end = std::min(text.find(',', begin), text.size());
+        out.push_back(text.substr(begin, end - begin));
+        begin = end + 1;
+    }
+    return out;
+}
+
 } // namespace
 
 fs::path resource_dir_from_uri(const std::string& uri)
@@ -298,17 +311,13 @@ tool_config load_tool_config(const fs::path& resources)
     if (const char* cpus = std::getenv("FIP_TOOL_CPU"); cpus && *cpus) {
         // "1" pins every tool to CPU 1; "0,1" spreads the tools of this process over CPUs 0 and 1 in turn.
         const std::string list = cpus;
-        std::size_t begin = 0;
-        while (begin <= list.size()) {
-            const std::size_t end = std::min(list.find(',', begin), list.size());
+        for (const std::string& item : comma_list(list)) {
             char* stop = nullptr;
-            const std::string item = list.substr(begin, end - begin);
             const long cpu = std::strtol(item.c_str(), &stop, 10);
             if (item.empty() || *stop || cpu < 0 || cpu > 4095)
                 throw error("FIP_TOOL_CPU='" + list + "' is not a CPU number or a comma-separated list of them "
                             "(e.g. FIP_TOOL_CPU=1 or FIP_TOOL_CPU=0,1)");
             t.tool_cpus.push_back(static_cast<int>(cpu));
-            begin = end + 1;
         }
     }
     if (const char* a = std::getenv("FIP_ASYNC"); a && *a) t.async = parse_async(a, "FIP_ASYNC");
@@ -327,15 +336,9 @@ tool_config load_tool_config(const fs::path& resources)
             if (cfg.launch) cfg.launch->transport = mode;
         }
     }
-    if (const char* iso = std::getenv("FIP_ISOLATE"); iso && *iso) {
-        const std::string list = iso;
-        std::size_t begin = 0;
-        while (begin <= list.size()) {
-            const std::size_t end = std::min(list.find(',', begin), list.size());
-            if (end > begin) cfg.isolate.push_back(list.substr(begin, end - begin));
-            begin = end + 1;
-        }
-    }
+    if (const char* iso = std::getenv("FIP_ISOLATE"); iso && *iso)
+        for (std::string& name : comma_list(iso))
+            if (!name.empty()) cfg.isolate.push_back(std::move(name));
     if (const char* f = std::getenv("FIP_SECRET_FILE"); f && *f) t.secret_file = f;
     if (cfg.launch && cfg.launch->transport != "unix" && cfg.launch->transport != "tcp")
         throw error(src + ": launch.transport '" + cfg.launch->transport + "' is unknown (use unix or tcp)");

@@ -22,12 +22,14 @@ namespace fs = std::filesystem;
 using clock = std::chrono::steady_clock;
 using std::chrono::milliseconds;
 
-std::string seconds_text(milliseconds ms)
+std::string seconds_text(double s)
 {
     char buf[40];
-    std::snprintf(buf, sizeof buf, "%.10g", static_cast<double>(ms.count()) / 1000.0);
+    std::snprintf(buf, sizeof buf, "%.10g", s);
     return buf;
 }
+
+std::string seconds_text(milliseconds ms) { return seconds_text(static_cast<double>(ms.count()) / 1000.0); }
 
 milliseconds remaining(clock::time_point deadline)
 {

@@ -69,7 +69,8 @@ private:
     int round_trips_ = 0;
 };
 
-/// A duration as seconds for messages ("2.5").
+/// Seconds for messages, shortest form ("2.5", "0.002").
+std::string seconds_text(double s);
 std::string seconds_text(std::chrono::milliseconds ms);
 /// What is left until `deadline` (0 when it has passed).
 std::chrono::milliseconds remaining(std::chrono::steady_clock::time_point deadline);

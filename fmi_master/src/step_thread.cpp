@@ -52,11 +52,8 @@ void step_thread::post()
 void step_thread::wait()
 {
     const std::uint32_t target = posted_.load(std::memory_order_relaxed);
-    spin_then_wait(finished_, finished_.load(std::memory_order_acquire),
-                   [&] { return finished_.load(std::memory_order_acquire) == target; });
-    // finished_ may have moved past the value seen above while spinning: re-check in a loop.
-    while (finished_.load(std::memory_order_acquire) != target)
-        finished_.wait(finished_.load(std::memory_order_acquire), std::memory_order_acquire);
+    // One job at a time: finished_ goes from target - 1 to target, nowhere else.
+    spin_then_wait(finished_, target - 1, [&] { return finished_.load(std::memory_order_acquire) == target; });
     if (error_) std::rethrow_exception(error_);
 }
 
