@@ -322,9 +322,17 @@ TEST(Execution, TheScheduleOfEachFmuIsReported)
         for (std::size_t i = 0; i < ex.model().slaves.size(); ++i) {
             const auto& s = ex.model().slaves[i];
             const std::string_view got = ex.algo().schedule_of(i);
-            if (how == master::schedule::overlapped) EXPECT_EQ(got, "overlapped") << s.name;
-            else if (s.fmu->asynchronous() && how == master::schedule::automatic) EXPECT_EQ(got, "asynchronous") << s.name;
-            else EXPECT_EQ(got, "inline") << s.name << ": a step of microseconds stays on the master's thread";
+            if (how == master::schedule::overlapped) {
+                EXPECT_EQ(got, "overlapped") << s.name;
+            } else if (how == master::schedule::inline_all) {
+                EXPECT_EQ(got, "inline") << s.name;
+            } else if (s.fmu->asynchronous()) {
+                EXPECT_EQ(got, "asynchronous") << s.name << ": it answers fmi2Pending";
+            } else {
+                // By measured cost: steps of microseconds stay inline unless the host stalls the probe steps, so
+                // which of the two is not asserted (no timing assertions in tests).
+                EXPECT_TRUE(got == "inline" || got == "overlapped") << s.name << ": " << got;
+            }
         }
     }
     EXPECT_EQ(master::parse_schedule("auto"), master::schedule::automatic);
